@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.16)
+# C is enabled because PCL's CMake config pulls in VTK, whose MPI dependency needs it.
+project(pcl_symmatch VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SYMMATCH_NATIVE "Compile the matrix products for the build machine's CPU (-march=native)" ON)
+option(SYMMATCH_BUILD_TESTS "Build the gtest suites" ON)
+option(SYMMATCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features registration io filters)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+# The dense matrix products, built for this CPU in a library of their own that exports
+# raw-pointer entry points only (include/pcl/symmatch/gemm.h says why).
+add_library(pcl_symmatch_kernels SHARED src/kernels/gemm.cpp)
+target_include_directories(pcl_symmatch_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pcl_symmatch_kernels PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
+set_target_properties(pcl_symmatch_kernels PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+if(SYMMATCH_NATIVE)
+  target_compile_options(pcl_symmatch_kernels PRIVATE -march=native)
+endif()
+# GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics headers.
+target_compile_options(pcl_symmatch_kernels PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
+
+file(GLOB SYMMATCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(pcl_symmatch SHARED ${SYMMATCH_SOURCES})
+add_library(pcl_symmatch::pcl_symmatch ALIAS pcl_symmatch)
+target_include_directories(pcl_symmatch PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(pcl_symmatch PUBLIC ${PCL_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE pcl_symmatch_kernels)
+target_compile_options(pcl_symmatch PRIVATE -Wall -Wextra)
+set_target_properties(pcl_symmatch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS pcl_symmatch pcl_symmatch_kernels EXPORT pcl_symmatchTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(SYMMATCH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_symmatch)
+install(EXPORT pcl_symmatchTargets NAMESPACE pcl_symmatch:: DESTINATION ${SYMMATCH_CMAKE_DIR})
+configure_package_config_file(cmake/pcl_symmatchConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_symmatchConfig.cmake INSTALL_DESTINATION ${SYMMATCH_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_symmatchConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_symmatchConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_symmatchConfigVersion.cmake DESTINATION ${SYMMATCH_CMAKE_DIR})
+
+if(SYMMATCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+if(SYMMATCH_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

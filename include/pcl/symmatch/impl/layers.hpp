@@ -1,0 +1,133 @@
+#pragma once
+
+#include <pcl/symmatch/gemm.h>
+#include <pcl/symmatch/layers.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pcl {
+namespace symmatch {
+
+template <typename Scalar>
+void
+linearForward (const MatrixT<Scalar>& x, const LinearView<Scalar>& layer, MatrixT<Scalar>& z, int threads)
+{
+  z.resize (x.rows (), layer.weight.rows ());
+  multiply (x, layer.weight.transpose (), z, Scalar (1), Scalar (0), threads);
+  z.rowwise () += layer.bias.transpose ();
+}
+
+template <typename Scalar>
+void
+linearBackward (const MatrixT<Scalar>& x, const MatrixT<Scalar>& dz, const LinearView<Scalar>& layer,
+                LinearGrad<Scalar>& grad, MatrixT<Scalar>* dx, int threads)
+{
+  multiply (dz.transpose (), x, grad.weight, Scalar (1), Scalar (1), threads);
+  grad.bias += dz.colwise ().sum ().transpose ();
+  if (dx) {
+    dx->resize (dz.rows (), layer.weight.cols ());
+    multiply (dz, layer.weight, *dx, Scalar (1), Scalar (0), threads);
+  }
+}
+
+template <typename Scalar>
+void
+batchNormReluForward (MatrixT<Scalar>& z, const BatchNormView<Scalar>& bn, BatchNormCache<Scalar>& cache,
+                      int threads)
+{
+  const Eigen::Index rows = z.rows (), channels = z.cols ();
+  cache.normalized = std::move (z);
+  cache.activation.resize (rows, channels);
+  cache.mean.resize (channels);
+  cache.var.resize (channels);
+  cache.inv_std.resize (channels);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (Eigen::Index c = 0; c < channels; ++c) {
+    auto column = cache.normalized.col (c).array ();
+    // Two passes (mean, then squared deviations) so the variance has no cancellation.
+    const Scalar mean = column.mean ();
+    const Scalar var = (column - mean).square ().mean ();
+    const Scalar inv_std = Scalar (1) / std::sqrt (var + Scalar (kBatchNormEps));
+    column = (column - mean) * inv_std;
+    cache.activation.col (c).array () = (bn.scale[c] * column + bn.shift[c]).max (Scalar (0));
+    cache.mean[c] = mean;
+    cache.var[c] = var;
+    cache.inv_std[c] = inv_std;
+  }
+}
+
+template <typename Scalar>
+void
+batchNormReluInference (MatrixT<Scalar>& z, const BatchNormView<Scalar>& bn,
+                        const Eigen::Map<const VectorT<Scalar>>& running_mean,
+                        const Eigen::Map<const VectorT<Scalar>>& running_var, int threads)
+{
+  const Eigen::Index channels = z.cols ();
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (Eigen::Index c = 0; c < channels; ++c) {
+    const Scalar gain = bn.scale[c] / std::sqrt (running_var[c] + Scalar (kBatchNormEps));
+    const Scalar offset = bn.shift[c] - gain * running_mean[c];
+    z.col (c).array () = (gain * z.col (c).array () + offset).max (Scalar (0));
+  }
+}
+
+template <typename Scalar>
+void
+batchNormReluBackward (const BatchNormCache<Scalar>& cache, const BatchNormView<Scalar>& bn,
+                       BatchNormGrad<Scalar>& grad, MatrixT<Scalar>& d, int threads)
+{
+  const Eigen::Index rows = d.rows (), channels = d.cols ();
+  const Scalar inv_rows = Scalar (1) / Scalar (rows);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (Eigen::Index c = 0; c < channels; ++c) {
+    auto xhat = cache.normalized.col (c).array ();
+    // Gradient through the ReLU: zero where the activation was clipped.
+    auto dy = (cache.activation.col (c).array () > Scalar (0)).select (d.col (c).array (), Scalar (0));
+    const Scalar sum_dy = dy.sum ();
+    const Scalar sum_dy_xhat = (dy * xhat).sum ();
+    grad.shift[c] += sum_dy;
+    grad.scale[c] += sum_dy_xhat;
+    const Scalar factor = bn.scale[c] * cache.inv_std[c];
+    d.col (c).array () = factor * (dy - inv_rows * sum_dy - xhat * (inv_rows * sum_dy_xhat));
+  }
+}
+
+template <typename Scalar>
+void
+updateRunningStats (const BatchNormCache<Scalar>& cache, BatchNormStats<Scalar>& running)
+{
+  const Scalar rows = Scalar (cache.normalized.rows ());
+  const Scalar unbiased = rows > Scalar (1) ? rows / (rows - Scalar (1)) : Scalar (1);
+  const Scalar m = Scalar (kBatchNormMomentum);
+  running.mean = (Scalar (1) - m) * running.mean + m * cache.mean;
+  running.var = (Scalar (1) - m) * running.var + (m * unbiased) * cache.var;
+}
+
+template <typename Scalar>
+void
+normalizeRows (const MatrixT<Scalar>& x, MatrixT<Scalar>& y)
+{
+  const VectorT<Scalar> norms = x.rowwise ().norm ().cwiseMax (Scalar (1e-12));
+  y = norms.cwiseInverse ().asDiagonal () * x;
+}
+
+template <typename Scalar>
+void
+normalizeRowsBackward (const MatrixT<Scalar>& x, const MatrixT<Scalar>& y, const MatrixT<Scalar>& dy,
+                       MatrixT<Scalar>& dx)
+{
+  const VectorT<Scalar> norms = x.rowwise ().norm ();
+  const VectorT<Scalar> dots = (y.array () * dy.array ()).rowwise ().sum ();
+  dx.resize (x.rows (), x.cols ());
+  for (Eigen::Index i = 0; i < x.rows (); ++i) {
+    // Below the clamp the normalisation is a plain scaling by 1 / 1e-12.
+    if (norms[i] > Scalar (1e-12))
+      dx.row (i) = (dy.row (i) - dots[i] * y.row (i)) / norms[i];
+    else
+      dx.row (i) = dy.row (i) / Scalar (1e-12);
+  }
+}
+
+}  // namespace symmatch
+}  // namespace pcl

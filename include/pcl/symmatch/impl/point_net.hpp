@@ -1,0 +1,393 @@
+#pragma once
+
+#include <pcl/symmatch/point_net.h>
+#include <pcl/symmatch/impl/layers.hpp>
+#include <pcl/symmatch/random.h>
+
+#include <pcl/console/print.h>
+
+#include <Eigen/Core>
+
+#include <cmath>
+
+namespace pcl {
+namespace symmatch {
+
+template <typename Scalar>
+PointNet<Scalar>::PointNet (const PointNetConfig& config) : config_ (config)
+{
+  std::string reason;
+  if (!config_.isValid (reason)) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] invalid architecture: %s; using the default\n", reason.c_str ());
+    config_ = PointNetConfig ();
+  }
+  std::size_t params = 0, buffers = 0;
+  auto add_layer = [&] (int in, int out, bool hidden) {
+    LayerSlots slots{in, out, 0, 0, 0, 0, 0, 0};
+    slots.weight = params;
+    params += std::size_t (in) * out;
+    slots.bias = params;
+    params += out;
+    if (hidden) {
+      slots.scale = params;
+      params += out;
+      slots.shift = params;
+      params += out;
+      slots.mean = buffers;
+      buffers += out;
+      slots.var = buffers;
+      buffers += out;
+    }
+    return slots;
+  };
+  int in = 3;
+  for (int width : config_.point_widths) {
+    point_slots_.push_back (add_layer (in, width, true));
+    in = width;
+  }
+  const int local_width = in;
+  for (int width : config_.global_widths) {
+    global_slots_.push_back (add_layer (in, width, true));
+    in = width;
+  }
+  in += local_width;  // the head sees [per-point feature | global feature]
+  for (int width : config_.head_widths) {
+    head_slots_.push_back (add_layer (in, width, true));
+    in = width;
+  }
+  output_slots_ = add_layer (in, config_.embedding_size, false);
+  parameters_.assign (params, Scalar (0));
+  gradients_.assign (params, Scalar (0));
+  buffers_.assign (buffers, Scalar (0));
+  initialize (0);
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::initialize (std::uint64_t seed)
+{
+  Random random (seed);
+  auto init_layer = [&] (const LayerSlots& slots, bool hidden) {
+    const double bound = 1.0 / std::sqrt (double (slots.in));
+    for (std::size_t i = 0; i < std::size_t (slots.in) * slots.out; ++i)
+      parameters_[slots.weight + i] = Scalar (random.uniform (-bound, bound));
+    for (int i = 0; i < slots.out; ++i)
+      parameters_[slots.bias + i] = Scalar (random.uniform (-bound, bound));
+    if (hidden)
+      for (int i = 0; i < slots.out; ++i) {
+        parameters_[slots.scale + i] = Scalar (1);
+        parameters_[slots.shift + i] = Scalar (0);
+        buffers_[slots.mean + i] = Scalar (0);
+        buffers_[slots.var + i] = Scalar (1);
+      }
+  };
+  for (const auto& slots : point_slots_)
+    init_layer (slots, true);
+  for (const auto& slots : global_slots_)
+    init_layer (slots, true);
+  for (const auto& slots : head_slots_)
+    init_layer (slots, true);
+  init_layer (output_slots_, false);
+  zeroGradients ();
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::zeroGradients ()
+{
+  std::fill (gradients_.begin (), gradients_.end (), Scalar (0));
+}
+
+template <typename Scalar>
+LinearView<Scalar>
+PointNet<Scalar>::linear (const LayerSlots& s) const
+{
+  return {Eigen::Map<const RowMatrixT<Scalar>> (parameters_.data () + s.weight, s.out, s.in),
+          Eigen::Map<const VectorT<Scalar>> (parameters_.data () + s.bias, s.out)};
+}
+
+template <typename Scalar>
+LinearGrad<Scalar>
+PointNet<Scalar>::linearGrad (const LayerSlots& s)
+{
+  return {Eigen::Map<RowMatrixT<Scalar>> (gradients_.data () + s.weight, s.out, s.in),
+          Eigen::Map<VectorT<Scalar>> (gradients_.data () + s.bias, s.out)};
+}
+
+template <typename Scalar>
+BatchNormView<Scalar>
+PointNet<Scalar>::batchNorm (const LayerSlots& s) const
+{
+  return {Eigen::Map<const VectorT<Scalar>> (parameters_.data () + s.scale, s.out),
+          Eigen::Map<const VectorT<Scalar>> (parameters_.data () + s.shift, s.out)};
+}
+
+template <typename Scalar>
+BatchNormGrad<Scalar>
+PointNet<Scalar>::batchNormGrad (const LayerSlots& s)
+{
+  return {Eigen::Map<VectorT<Scalar>> (gradients_.data () + s.scale, s.out),
+          Eigen::Map<VectorT<Scalar>> (gradients_.data () + s.shift, s.out)};
+}
+
+template <typename Scalar>
+BatchNormStats<Scalar>
+PointNet<Scalar>::runningStats (const LayerSlots& s)
+{
+  return {Eigen::Map<VectorT<Scalar>> (buffers_.data () + s.mean, s.out),
+          Eigen::Map<VectorT<Scalar>> (buffers_.data () + s.var, s.out)};
+}
+
+template <typename Scalar>
+bool
+PointNet<Scalar>::checkInput (const Matrix& points, const std::vector<int>& offsets,
+                              bool needs_batch_stats) const
+{
+  if (points.cols () != 3) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] points must have 3 columns (x, y, z), got %d\n", int (points.cols ()));
+    return false;
+  }
+  if (offsets.size () < 2 || offsets.front () != 0 || offsets.back () != points.rows ()) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] cloud offsets must run from 0 to the number of points (%d)\n",
+               int (points.rows ()));
+    return false;
+  }
+  for (std::size_t b = 1; b < offsets.size (); ++b)
+    if (offsets[b] <= offsets[b - 1]) {
+      PCL_ERROR ("[pcl::symmatch::PointNet] cloud %d of the batch is empty\n", int (b - 1));
+      return false;
+    }
+  if (!points.allFinite ()) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] the input has non-finite coordinates\n");
+    return false;
+  }
+  const std::size_t clouds = offsets.size () - 1;
+  if (needs_batch_stats && !global_slots_.empty () && clouds < 2) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] training needs at least 2 clouds per batch for the global batch norm\n");
+    return false;
+  }
+  if (needs_batch_stats && points.rows () < 2) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] training needs at least 2 points per batch for batch norm\n");
+    return false;
+  }
+  return true;
+}
+
+template <typename Scalar>
+bool
+PointNet<Scalar>::embed (const Matrix& points, Matrix& embedding, int threads) const
+{
+  const std::vector<int> offsets{0, int (points.rows ())};
+  if (!checkInput (points, offsets, false))
+    return false;
+  run (points, offsets, nullptr, embedding, threads < 1 ? 1 : threads);
+  return true;
+}
+
+template <typename Scalar>
+bool
+PointNet<Scalar>::forward (const Matrix& points, const std::vector<int>& offsets, Tape& tape)
+{
+  if (!checkInput (points, offsets, true))
+    return false;
+  run (points, offsets, &tape, tape.embedding, threads_);
+  auto update = [this] (const std::vector<LayerSlots>& slots, const std::vector<BatchNormCache<Scalar>>& caches) {
+    for (std::size_t l = 0; l < slots.size (); ++l) {
+      BatchNormStats<Scalar> running = runningStats (slots[l]);
+      updateRunningStats (caches[l], running);
+    }
+  };
+  update (point_slots_, tape.point_layers);
+  update (global_slots_, tape.global_layers);
+  update (head_slots_, tape.head_layers);
+  return true;
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& embedding,
+                       int threads) const
+{
+  const bool training = tape != nullptr;
+  const int clouds = int (offsets.size ()) - 1;
+  if (training) {
+    tape->offsets = offsets;
+    tape->points = points;
+    tape->point_layers.resize (point_slots_.size ());
+    tape->global_layers.resize (global_slots_.size ());
+    tape->head_layers.resize (head_slots_.size ());
+  }
+  // Inference alternates between two buffers; training keeps every activation in the tape.
+  Matrix ping, pong;
+  const auto next_buffer = [&] (const Matrix* current) -> Matrix& { return current == &ping ? pong : ping; };
+  const auto activate = [&] (const LayerSlots& s, Matrix& z, BatchNormCache<Scalar>* cache) -> const Matrix* {
+    if (cache) {
+      batchNormReluForward (z, batchNorm (s), *cache, threads);
+      return &cache->activation;
+    }
+    batchNormReluInference (z, batchNorm (s), Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.mean, s.out),
+                            Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.var, s.out), threads);
+    return &z;
+  };
+
+  const Matrix* x = &points;
+  for (std::size_t l = 0; l < point_slots_.size (); ++l) {
+    Matrix& z = next_buffer (x);
+    linearForward (*x, linear (point_slots_[l]), z, threads);
+    x = activate (point_slots_[l], z, training ? &tape->point_layers[l] : nullptr);
+  }
+  const Matrix& features = *x;  // the per-point feature that is pooled and that the head sees
+  const Eigen::Index local_width = features.cols ();
+
+  Matrix pooled (clouds, local_width);
+  Eigen::MatrixXi argmax (clouds, local_width);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (Eigen::Index c = 0; c < local_width; ++c)
+    for (int b = 0; b < clouds; ++b) {
+      Eigen::Index row;
+      pooled (b, c) = features.col (c).segment (offsets[b], offsets[b + 1] - offsets[b]).maxCoeff (&row);
+      argmax (b, c) = int (offsets[b] + row);
+    }
+
+  Matrix global = pooled;  // one row per cloud
+  for (std::size_t l = 0; l < global_slots_.size (); ++l) {
+    Matrix z;
+    linearForward (global, linear (global_slots_[l]), z, threads);
+    global = *activate (global_slots_[l], z, training ? &tape->global_layers[l] : nullptr);
+  }
+
+  // First head layer on [feature | global]: the global part is computed once per cloud.
+  const LayerSlots& first = head_slots_.front ();
+  const LinearView<Scalar> first_layer = linear (first);
+  Matrix head_global (clouds, first.out);
+  multiply (global, first_layer.weight.rightCols (global.cols ()).transpose (), head_global, Scalar (1), Scalar (0),
+            threads);
+  head_global.rowwise () += first_layer.bias.transpose ();
+  Matrix& z0 = next_buffer (x);
+  z0.resize (features.rows (), first.out);
+  multiply (features, first_layer.weight.leftCols (local_width).transpose (), z0, Scalar (1), Scalar (0), threads);
+  for (int b = 0; b < clouds; ++b)
+    z0.middleRows (offsets[b], offsets[b + 1] - offsets[b]).rowwise () += head_global.row (b);
+  x = activate (first, z0, training ? &tape->head_layers[0] : nullptr);
+  for (std::size_t l = 1; l < head_slots_.size (); ++l) {
+    Matrix& z = next_buffer (x);
+    linearForward (*x, linear (head_slots_[l]), z, threads);
+    x = activate (head_slots_[l], z, training ? &tape->head_layers[l] : nullptr);
+  }
+
+  Matrix raw;
+  linearForward (*x, linear (output_slots_), raw, threads);
+  normalizeRows (raw, embedding);
+  if (training) {
+    tape->argmax = std::move (argmax);
+    tape->pooled = std::move (pooled);
+    tape->raw = std::move (raw);
+  }
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::backward (const Tape& tape, const Matrix& d_embedding, Matrix* d_points)
+{
+  const std::vector<int>& offsets = tape.offsets;
+  const int clouds = int (offsets.size ()) - 1;
+
+  Matrix d, d_in;
+  normalizeRowsBackward (tape.raw, tape.embedding, d_embedding, d);
+  {
+    LinearGrad<Scalar> grad = linearGrad (output_slots_);
+    linearBackward (tape.head_layers.back ().activation, d, linear (output_slots_), grad, &d_in, threads_);
+    d.swap (d_in);
+  }
+  for (std::size_t l = head_slots_.size () - 1; l > 0; --l) {
+    BatchNormGrad<Scalar> bn_grad = batchNormGrad (head_slots_[l]);
+    batchNormReluBackward (tape.head_layers[l], batchNorm (head_slots_[l]), bn_grad, d, threads_);
+    LinearGrad<Scalar> grad = linearGrad (head_slots_[l]);
+    linearBackward (tape.head_layers[l - 1].activation, d, linear (head_slots_[l]), grad, &d_in, threads_);
+    d.swap (d_in);
+  }
+
+  // First head layer: split the gradient between the per-point and the per-cloud input.
+  const Matrix& features = tape.point_layers.back ().activation;
+  const Matrix& global = global_slots_.empty () ? tape.pooled : tape.global_layers.back ().activation;
+  const Eigen::Index local_width = features.cols ();
+  Matrix d_global (clouds, global.cols ());
+  {
+    const LayerSlots& first = head_slots_.front ();
+    BatchNormGrad<Scalar> bn_grad = batchNormGrad (first);
+    batchNormReluBackward (tape.head_layers[0], batchNorm (first), bn_grad, d, threads_);
+    Matrix d_cloud (clouds, first.out);
+    for (int b = 0; b < clouds; ++b)
+      d_cloud.row (b) = d.middleRows (offsets[b], offsets[b + 1] - offsets[b]).colwise ().sum ();
+    const LinearView<Scalar> layer = linear (first);
+    LinearGrad<Scalar> grad = linearGrad (first);
+    multiply (d.transpose (), features, grad.weight.leftCols (local_width), Scalar (1), Scalar (1), threads_);
+    multiply (d_cloud.transpose (), global, grad.weight.rightCols (global.cols ()), Scalar (1), Scalar (1), threads_);
+    grad.bias += d_cloud.colwise ().sum ().transpose ();
+    d_in.resize (d.rows (), local_width);
+    multiply (d, layer.weight.leftCols (local_width), d_in, Scalar (1), Scalar (0), threads_);
+    d.swap (d_in);
+    multiply (d_cloud, layer.weight.rightCols (global.cols ()), d_global, Scalar (1), Scalar (0), threads_);
+  }
+
+  for (std::size_t l = global_slots_.size (); l-- > 0;) {
+    BatchNormGrad<Scalar> bn_grad = batchNormGrad (global_slots_[l]);
+    batchNormReluBackward (tape.global_layers[l], batchNorm (global_slots_[l]), bn_grad, d_global, threads_);
+    const Matrix& input = l > 0 ? tape.global_layers[l - 1].activation : tape.pooled;
+    LinearGrad<Scalar> grad = linearGrad (global_slots_[l]);
+    Matrix d_prev;
+    linearBackward (input, d_global, linear (global_slots_[l]), grad, &d_prev, threads_);
+    d_global.swap (d_prev);
+  }
+
+  // Max-pool: each cloud's gradient goes to the point that won the pool.
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (Eigen::Index c = 0; c < local_width; ++c)
+    for (int b = 0; b < clouds; ++b)
+      d (tape.argmax (b, c), c) += d_global (b, c);
+
+  for (std::size_t l = point_slots_.size (); l-- > 0;) {
+    BatchNormGrad<Scalar> bn_grad = batchNormGrad (point_slots_[l]);
+    batchNormReluBackward (tape.point_layers[l], batchNorm (point_slots_[l]), bn_grad, d, threads_);
+    const Matrix& input = l > 0 ? tape.point_layers[l - 1].activation : tape.points;
+    LinearGrad<Scalar> grad = linearGrad (point_slots_[l]);
+    const bool need_input_grad = l > 0 || d_points != nullptr;
+    linearBackward (input, d, linear (point_slots_[l]), grad, need_input_grad ? &d_in : nullptr, threads_);
+    if (need_input_grad)
+      d.swap (d_in);
+  }
+  if (d_points)
+    *d_points = std::move (d);
+}
+
+template <typename Scalar>
+double
+PointNet<Scalar>::forwardFlops (std::size_t points, std::size_t clouds) const
+{
+  const double n = double (points), b = double (clouds);
+  double flops = 0;
+  for (const auto& s : point_slots_)
+    flops += 2 * n * s.in * s.out;
+  for (const auto& s : global_slots_)
+    flops += 2 * b * s.in * s.out;
+  const int local_width = point_slots_.back ().out;
+  const LayerSlots& first = head_slots_.front ();
+  flops += 2 * n * local_width * first.out + 2 * b * (first.in - local_width) * first.out;
+  for (std::size_t l = 1; l < head_slots_.size (); ++l)
+    flops += 2 * n * head_slots_[l].in * head_slots_[l].out;
+  flops += 2 * n * output_slots_.in * output_slots_.out;
+  return flops;
+}
+
+template <typename Scalar>
+double
+PointNet<Scalar>::backwardFlops (std::size_t points, std::size_t clouds) const
+{
+  // Weight and input gradients each cost one forward product; the first layer has no
+  // input gradient.
+  const LayerSlots& s = point_slots_.front ();
+  return 2 * forwardFlops (points, clouds) - 2 * double (points) * s.in * s.out;
+}
+
+}  // namespace symmatch
+}  // namespace pcl

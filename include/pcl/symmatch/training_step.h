@@ -1,0 +1,111 @@
+#pragma once
+
+#include <pcl/symmatch/adam.h>
+#include <pcl/symmatch/point_net.h>
+#include <pcl/symmatch/random.h>
+
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief What a training step minimises (method.md, "Losses"). */
+enum class Objective
+{
+  NN,        //!< L_NN
+  NN_NNSYM,  //!< L_NN + gamma (L_NN(X -> Xf, T_sym_X) + L_NN(Y -> Yf, T_sym_Y)) / 2
+  SUP,       //!< L_NN + gamma L_comm_sup
+  UNSUP      //!< L_NN + gamma L_comm_uns
+};
+
+/** \brief "nn", "nn_nnsym", "sup", "unsup"; false for another name. */
+bool
+parseObjective (const std::string& name, Objective& objective);
+const char*
+objectiveName (Objective objective);
+
+/** \brief The paper's gamma: 1 for sup (and for the NN_sym ablation), 0.2 for unsup, 0 for nn. */
+double
+defaultGamma (Objective objective);
+
+/** \brief One training pair: coordinates as the network sees them (already normalised) and
+  * the ground truth. sym_x / sym_y are needed by SUP and NN_NNSYM only.
+  */
+template <typename Scalar>
+struct TrainingPair
+{
+  MatrixT<Scalar> x, y;             //!< n_X x 3, n_Y x 3
+  std::vector<int> map_xy;          //!< for each point of X, its corresponding point of Y
+  std::vector<int> sym_x, sym_y;    //!< for each point, its symmetric point in the same cloud
+};
+
+struct LossOptions
+{
+  Objective objective = Objective::SUP;
+  double gamma = 1.0;
+  double tau = 0.3;
+  /** \brief Rows of A sampled by the unsupervised commutativity estimator; a value <= 0 or at
+    * least the cloud size gives the exact loss.
+    */
+  int comm_rows = 256;
+  /** \brief The axis the flipped clouds Xf, Yf are reflected along (0 = x). */
+  int flip_axis = 0;
+};
+
+/** \brief Batch means of the loss and of its two terms. */
+struct LossValues
+{
+  double total = 0, nn = 0, regularizer = 0;
+};
+
+/** \brief Forward, losses and backward of one batch of pairs through one network (Siamese:
+  * every cloud of the batch, flipped ones included, goes through a single forward call, so
+  * batch-norm statistics are over the whole batch). The batch loss is the mean over pairs.
+  */
+template <typename Scalar>
+class TrainingStep
+{
+public:
+  TrainingStep (PointNet<Scalar>& network, const LossOptions& options, std::uint64_t seed = 0);
+
+  /** \brief Zeroes and fills network.getGradients() with the gradient of the batch loss.
+    * Returns false (PCL_ERROR) on a malformed batch (empty, non-finite, mismatched sizes,
+    * missing symmetry maps).
+    */
+  bool
+  computeGradients (const std::vector<TrainingPair<Scalar>>& batch, LossValues& values);
+
+  /** \brief computeGradients, then one optimiser update. */
+  bool
+  step (const std::vector<TrainingPair<Scalar>>& batch, Adam<Scalar>& optimizer, LossValues& values);
+
+  /** \brief Floating-point operations of the matrix products of one step on n_pairs pairs of
+    * n points each (network forward and backward, soft maps and losses).
+    */
+  double
+  stepFlops (std::size_t n_pairs, std::size_t n) const;
+
+  const LossOptions&
+  getOptions () const { return options_; }
+  Random&
+  getRandom () { return random_; }
+
+private:
+  bool
+  checkBatch (const std::vector<TrainingPair<Scalar>>& batch) const;
+  int
+  cloudsPerPair () const;
+
+  PointNet<Scalar>& network_;
+  LossOptions options_;
+  Random random_;
+  typename PointNet<Scalar>::Tape tape_;
+};
+
+}  // namespace symmatch
+}  // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl/symmatch/impl/training_step.hpp>
+#endif

@@ -1,0 +1,233 @@
+#include "gradient_check.h"
+
+#include <pcl/symmatch/point_net.h>
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+using namespace pcl::symmatch;
+using pcl::symmatch::test::expectGradientMatches;
+using pcl::symmatch::test::randomMatrix;
+
+namespace {
+
+PointNetConfig
+smallConfig ()
+{
+  PointNetConfig config;
+  config.point_widths = {6, 8};
+  config.global_widths = {5};
+  config.head_widths = {7, 6};
+  config.embedding_size = 4;
+  return config;
+}
+
+template <typename Scalar>
+double
+projectedLoss (PointNet<Scalar>& net, const MatrixT<Scalar>& points, const std::vector<int>& offsets,
+               const MatrixT<Scalar>& weights)
+{
+  typename PointNet<Scalar>::Tape tape;
+  EXPECT_TRUE (net.forward (points, offsets, tape));
+  return double ((tape.embedding.array () * weights.array ()).sum ());
+}
+
+}  // namespace
+
+TEST (PointNet, ParameterLayoutAndInitialisation)
+{
+  const PointNetConfig config;  // the default architecture
+  PointNet<float> net (config);
+  // Linear weights + biases of every layer, plus BN scale and shift of every hidden layer.
+  std::size_t expected = 0, buffers = 0;
+  int in = 3;
+  const auto hidden = [&] (int out) {
+    expected += std::size_t (in) * out + 3 * out;
+    buffers += 2 * out;
+    in = out;
+  };
+  for (int w : config.point_widths)
+    hidden (w);
+  const int local = in;
+  for (int w : config.global_widths)
+    hidden (w);
+  in += local;
+  for (int w : config.head_widths)
+    hidden (w);
+  expected += std::size_t (in) * config.embedding_size + config.embedding_size;
+  EXPECT_EQ (net.getParameters ().size (), expected);
+  EXPECT_EQ (net.getBuffers ().size (), buffers);
+
+  net.initialize (7);
+  // First layer: fan_in 3, weights and biases in +-1/sqrt(3), spread like a uniform.
+  const float bound = 1.0f / std::sqrt (3.0f);
+  double sum_sq = 0;
+  for (int i = 0; i < 64 * 3; ++i) {
+    EXPECT_LE (std::abs (net.getParameters ()[i]), bound);
+    sum_sq += net.getParameters ()[i] * net.getParameters ()[i];
+  }
+  EXPECT_NEAR (std::sqrt (sum_sq / (64 * 3)), bound / std::sqrt (3.0), 0.05);
+  // BN of the first layer: scale 1, shift 0; running mean 0, variance 1.
+  for (int i = 0; i < 64; ++i) {
+    EXPECT_EQ (net.getParameters ()[64 * 3 + 64 + i], 1.0f);
+    EXPECT_EQ (net.getParameters ()[64 * 3 + 128 + i], 0.0f);
+    EXPECT_EQ (net.getBuffers ()[i], 0.0f);
+    EXPECT_EQ (net.getBuffers ()[64 + i], 1.0f);
+  }
+  PointNet<float> same (config), other (config);
+  same.initialize (7);
+  other.initialize (8);
+  EXPECT_EQ (same.getParameters (), net.getParameters ());
+  EXPECT_NE (other.getParameters (), net.getParameters ());
+}
+
+TEST (PointNet, ParameterGradientsMatchFiniteDifferences)
+{
+  PointNet<double> net (smallConfig ());
+  net.initialize (3);
+  Random random (11);
+  const std::vector<int> offsets{0, 9, 16, 24};
+  const MatrixT<double> points = randomMatrix<MatrixT<double>> (24, 3, random);
+  const MatrixT<double> weights = randomMatrix<MatrixT<double>> (24, 4, random);
+  typename PointNet<double>::Tape tape;
+  ASSERT_TRUE (net.forward (points, offsets, tape));
+  net.zeroGradients ();
+  MatrixT<double> d_points;
+  net.backward (tape, weights, &d_points);
+  const std::vector<double> analytic = net.getGradients ();
+  expectGradientMatches (net.getParameters ().data (), net.getParameters ().size (),
+                         [&] { return projectedLoss (net, points, offsets, weights); }, analytic.data ());
+
+  MatrixT<double> x = points;
+  expectGradientMatches (x.data (), x.size (), [&] { return projectedLoss (net, x, offsets, weights); },
+                         d_points.data ());
+}
+
+TEST (PointNet, NetworkWithoutGlobalLayers)
+{
+  PointNetConfig config = smallConfig ();
+  config.global_widths.clear ();
+  PointNet<double> net (config);
+  net.initialize (5);
+  Random random (12);
+  const std::vector<int> offsets{0, 10};
+  const MatrixT<double> points = randomMatrix<MatrixT<double>> (10, 3, random);
+  const MatrixT<double> weights = randomMatrix<MatrixT<double>> (10, 4, random);
+  typename PointNet<double>::Tape tape;
+  ASSERT_TRUE (net.forward (points, offsets, tape));  // one cloud is enough without global batch norm
+  net.zeroGradients ();
+  net.backward (tape, weights);
+  const std::vector<double> analytic = net.getGradients ();
+  expectGradientMatches (net.getParameters ().data (), net.getParameters ().size (),
+                         [&] { return projectedLoss (net, points, offsets, weights); }, analytic.data ());
+}
+
+TEST (PointNet, InferenceMatchesTrainingWithTheSameStatistics)
+{
+  // With the running statistics set to one batch's (biased) statistics, inference on each
+  // cloud alone must reproduce that cloud's rows of the training pass: the two modes share
+  // one implementation and differ only in where the statistics come from.
+  PointNet<double> net (smallConfig ());
+  net.initialize (9);
+  Random random (13);
+  const std::vector<int> offsets{0, 8, 20};
+  const MatrixT<double> points = randomMatrix<MatrixT<double>> (20, 3, random);
+  typename PointNet<double>::Tape tape;
+  ASSERT_TRUE (net.forward (points, offsets, tape));
+  std::vector<double>& buffers = net.getBuffers ();
+  std::size_t at = 0;
+  for (const auto* layers : {&tape.point_layers, &tape.global_layers, &tape.head_layers})
+    for (const auto& cache : *layers) {
+      for (Eigen::Index c = 0; c < cache.mean.size (); ++c) {
+        buffers[at + c] = cache.mean[c];
+        buffers[at + cache.mean.size () + c] = cache.var[c];
+      }
+      at += 2 * cache.mean.size ();
+    }
+  ASSERT_EQ (at, buffers.size ());
+  for (int b = 0; b < 2; ++b) {
+    MatrixT<double> embedding;
+    ASSERT_TRUE (net.embed (points.middleRows (offsets[b], offsets[b + 1] - offsets[b]), embedding));
+    EXPECT_LT ((embedding - tape.embedding.middleRows (offsets[b], offsets[b + 1] - offsets[b])).norm (), 1e-12);
+  }
+}
+
+TEST (PointNet, EmbeddingIsPermutationEquivariantAndUnitLength)
+{
+  PointNet<float> net (smallConfig ());
+  net.initialize (1);
+  Random random (14);
+  const MatrixT<float> points = randomMatrix<MatrixT<float>> (50, 3, random);
+  MatrixT<float> embedding, reversed_embedding;
+  ASSERT_TRUE (net.embed (points, embedding));
+  ASSERT_TRUE (net.embed (points.colwise ().reverse (), reversed_embedding));
+  EXPECT_LT ((reversed_embedding.colwise ().reverse () - embedding).norm (), 1e-5);
+  for (int i = 0; i < 50; ++i)
+    EXPECT_NEAR (embedding.row (i).norm (), 1.0f, 1e-5);
+}
+
+TEST (PointNet, TrainingIsBitIdenticalForASeedAndThreadCount)
+{
+  const auto run = [] (int threads) {
+    PointNet<float> net;  // the default architecture, where the products are multi-threaded
+    net.initialize (21);
+    net.setNumberOfThreads (threads);
+    Random random (22);
+    const std::vector<int> offsets{0, 300, 600};
+    const MatrixT<float> points = randomMatrix<MatrixT<float>> (600, 3, random);
+    const MatrixT<float> weights = randomMatrix<MatrixT<float>> (600, 20, random);
+    typename PointNet<float>::Tape tape;
+    EXPECT_TRUE (net.forward (points, offsets, tape));
+    net.zeroGradients ();
+    net.backward (tape, weights);
+    std::vector<float> result = net.getGradients ();
+    result.insert (result.end (), net.getBuffers ().begin (), net.getBuffers ().end ());
+    return result;
+  };
+  const std::vector<float> first = run (2), second = run (2);
+  ASSERT_EQ (first.size (), second.size ());
+  EXPECT_EQ (std::memcmp (first.data (), second.data (), first.size () * sizeof (float)), 0);
+  // A different thread count sums in another order: the same gradient up to float rounding.
+  const std::vector<float> serial = run (1);
+  double diff = 0, norm = 0;
+  for (std::size_t i = 0; i < first.size (); ++i) {
+    diff += double (first[i] - serial[i]) * (first[i] - serial[i]);
+    norm += double (first[i]) * first[i];
+  }
+  EXPECT_LT (std::sqrt (diff / norm), 2e-3);
+}
+
+TEST (PointNet, RejectsBadInput)
+{
+  PointNet<float> net (smallConfig ());
+  typename PointNet<float>::Tape tape;
+  MatrixT<float> embedding;
+  EXPECT_FALSE (net.embed (MatrixT<float> (0, 3), embedding));
+  EXPECT_FALSE (net.embed (MatrixT<float>::Zero (5, 2), embedding));
+  MatrixT<float> nan_cloud = MatrixT<float>::Zero (5, 3);
+  nan_cloud (2, 1) = std::numeric_limits<float>::quiet_NaN ();
+  EXPECT_FALSE (net.embed (nan_cloud, embedding));
+  nan_cloud (2, 1) = std::numeric_limits<float>::infinity ();
+  EXPECT_FALSE (net.embed (nan_cloud, embedding));
+  const MatrixT<float> cloud = MatrixT<float>::Random (10, 3);
+  EXPECT_TRUE (net.embed (cloud.topRows (1), embedding));  // a single point is a valid cloud
+  EXPECT_FALSE (net.forward (cloud, {0, 10}, tape));       // the global batch norm needs two clouds
+  EXPECT_FALSE (net.forward (cloud, {0, 5, 5, 10}, tape)); // an empty cloud
+  EXPECT_FALSE (net.forward (cloud, {0, 5, 9}, tape));     // offsets do not cover the points
+  EXPECT_FALSE (net.forward (cloud, {0, 7, 5, 10}, tape));
+  EXPECT_TRUE (net.forward (cloud, {0, 5, 10}, tape));
+
+  PointNetConfig bad = smallConfig ();
+  std::string reason;
+  bad.head_widths.clear ();
+  EXPECT_FALSE (bad.isValid (reason));
+  bad = smallConfig ();
+  bad.point_widths[1] = 0;
+  EXPECT_FALSE (bad.isValid (reason));
+  EXPECT_NE (reason.find ("width"), std::string::npos);
+  bad = smallConfig ();
+  bad.embedding_size = -1;
+  EXPECT_FALSE (bad.isValid (reason));
+  EXPECT_TRUE (smallConfig ().isValid (reason));
+}
