@@ -35,10 +35,13 @@ add_library(pcl_symmatch::pcl_symmatch ALIAS pcl_symmatch)
 target_include_directories(pcl_symmatch PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(pcl_symmatch PUBLIC ${PCL_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE pcl_symmatch_kernels)
+# Public: the templates in impl/*.hpp call the kernels directly.
+target_link_libraries(pcl_symmatch PUBLIC pcl_symmatch_kernels ${PCL_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_options(pcl_symmatch PRIVATE -Wall -Wextra)
-set_target_properties(pcl_symmatch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_compile_features(pcl_symmatch PUBLIC cxx_std_17)
+# $ORIGIN: the installed library finds its kernels library beside it, wherever the prefix is.
+set_target_properties(pcl_symmatch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  INSTALL_RPATH "$ORIGIN")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -66,27 +66,30 @@ TEST (Layers, BatchNormReluGradients)
     return BatchNormView<double>{Eigen::Map<const VectorT<double>> (params.data (), 4),
                                  Eigen::Map<const VectorT<double>> (params.data () + 4, 4)};
   };
+  const std::vector<double> bias_values{0.3, -2.0, 0.0, 5.0};
+  const Eigen::Map<const VectorT<double>> bias (bias_values.data (), 4);
   const auto f = [&] {
-    Matrix copy = z;
     BatchNormCache<double> cache;
-    batchNormReluForward (copy, view (), cache, 2);
+    cache.normalized = z;
+    batchNormReluForward (bias, view (), cache, 2);
     return project (cache.activation, w);
   };
-  Matrix copy = z;
   BatchNormCache<double> cache;
-  batchNormReluForward (copy, view (), cache, 2);
+  cache.normalized = z;
+  batchNormReluForward (bias, view (), cache, 2);
   // The batch statistics are PyTorch's: the normalised columns have mean 0, variance ~1.
   for (int c = 0; c < 4; ++c) {
     EXPECT_NEAR (cache.normalized.col (c).mean (), 0.0, 1e-12);
+    EXPECT_NEAR (cache.mean[c], z.col (c).mean () + bias_values[c], 1e-12);  // the mean of z + bias
     EXPECT_NEAR (cache.normalized.col (c).squaredNorm () / 9.0, cache.var[c] / (cache.var[c] + 1e-5), 1e-12);
   }
   std::vector<double> grads (8, 0.0);
   BatchNormGrad<double> grad{Eigen::Map<VectorT<double>> (grads.data (), 4),
                              Eigen::Map<VectorT<double>> (grads.data () + 4, 4)};
-  Matrix d = w;
-  batchNormReluBackward (cache, view (), grad, d, 2);
+  cache.activation = w;  // the gradient w.r.t. the activation, replaced by the one w.r.t. z
+  batchNormReluBackward (cache, view (), grad, 2);
   expectGradientMatches (params.data (), params.size (), f, grads.data ());
-  expectGradientMatches (z.data (), z.size (), f, d.data ());
+  expectGradientMatches (z.data (), z.size (), f, cache.normalized.data ());
 }
 
 TEST (Layers, BatchNormInferenceUsesRunningStatistics)
@@ -97,12 +100,15 @@ TEST (Layers, BatchNormInferenceUsesRunningStatistics)
   const std::vector<double> stats{0.5, -0.1, 0.0, 4.0, 0.25, 1.0};
   BatchNormView<double> view{Eigen::Map<const VectorT<double>> (params.data (), 3),
                              Eigen::Map<const VectorT<double>> (params.data () + 3, 3)};
+  const std::vector<double> bias{0.25, 0.0, -1.0};
   Matrix out = z;
-  batchNormReluInference (out, view, Eigen::Map<const VectorT<double>> (stats.data (), 3),
+  batchNormReluInference (out, Eigen::Map<const VectorT<double>> (bias.data (), 3), view,
+                          Eigen::Map<const VectorT<double>> (stats.data (), 3),
                           Eigen::Map<const VectorT<double>> (stats.data () + 3, 3), 1);
   for (int i = 0; i < 6; ++i)
     for (int c = 0; c < 3; ++c) {
-      const double expected = params[c] * (z (i, c) - stats[c]) / std::sqrt (stats[3 + c] + 1e-5) + params[3 + c];
+      const double expected =
+          params[c] * (z (i, c) + bias[c] - stats[c]) / std::sqrt (stats[3 + c] + 1e-5) + params[3 + c];
       EXPECT_NEAR (out (i, c), std::max (expected, 0.0), 1e-12);
     }
 }
@@ -114,9 +120,11 @@ TEST (Layers, RunningStatisticsFollowPyTorch)
   const std::vector<double> params{1, 1, 0, 0};
   BatchNormView<double> view{Eigen::Map<const VectorT<double>> (params.data (), 2),
                              Eigen::Map<const VectorT<double>> (params.data () + 2, 2)};
-  const Matrix original = z;
+  const std::vector<double> zero{0, 0};
   BatchNormCache<double> cache;
-  batchNormReluForward (z, view, cache, 1);
+  cache.normalized = z;
+  batchNormReluForward (Eigen::Map<const VectorT<double>> (zero.data (), 2), view, cache, 1);
+  const Matrix& original = z;
   std::vector<double> running{0, 0, 1, 1};
   BatchNormStats<double> stats{Eigen::Map<VectorT<double>> (running.data (), 2),
                                Eigen::Map<VectorT<double>> (running.data () + 2, 2)};

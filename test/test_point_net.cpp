@@ -167,35 +167,49 @@ TEST (PointNet, EmbeddingIsPermutationEquivariantAndUnitLength)
     EXPECT_NEAR (embedding.row (i).norm (), 1.0f, 1e-5);
 }
 
+namespace {
+
+template <typename Scalar>
+std::vector<Scalar>
+trainingPass (int threads)
+{
+  PointNet<Scalar> net;  // the default architecture, where the products are multi-threaded
+  net.initialize (21);
+  net.setNumberOfThreads (threads);
+  Random random (22);
+  const std::vector<int> offsets{0, 300, 600};
+  const MatrixT<Scalar> points = randomMatrix<MatrixT<Scalar>> (600, 3, random);
+  const MatrixT<Scalar> weights = randomMatrix<MatrixT<Scalar>> (600, 20, random);
+  typename PointNet<Scalar>::Tape tape;
+  EXPECT_TRUE (net.forward (points, offsets, tape));
+  net.zeroGradients ();
+  net.backward (tape, weights);
+  std::vector<Scalar> result = net.getGradients ();
+  result.insert (result.end (), net.getBuffers ().begin (), net.getBuffers ().end ());
+  return result;
+}
+
+}  // namespace
+
 TEST (PointNet, TrainingIsBitIdenticalForASeedAndThreadCount)
 {
-  const auto run = [] (int threads) {
-    PointNet<float> net;  // the default architecture, where the products are multi-threaded
-    net.initialize (21);
-    net.setNumberOfThreads (threads);
-    Random random (22);
-    const std::vector<int> offsets{0, 300, 600};
-    const MatrixT<float> points = randomMatrix<MatrixT<float>> (600, 3, random);
-    const MatrixT<float> weights = randomMatrix<MatrixT<float>> (600, 20, random);
-    typename PointNet<float>::Tape tape;
-    EXPECT_TRUE (net.forward (points, offsets, tape));
-    net.zeroGradients ();
-    net.backward (tape, weights);
-    std::vector<float> result = net.getGradients ();
-    result.insert (result.end (), net.getBuffers ().begin (), net.getBuffers ().end ());
-    return result;
-  };
-  const std::vector<float> first = run (2), second = run (2);
+  const std::vector<float> first = trainingPass<float> (2), second = trainingPass<float> (2);
   ASSERT_EQ (first.size (), second.size ());
   EXPECT_EQ (std::memcmp (first.data (), second.data (), first.size () * sizeof (float)), 0);
-  // A different thread count sums in another order: the same gradient up to float rounding.
-  const std::vector<float> serial = run (1);
+}
+
+TEST (PointNet, ThreadCountChangesOnlyRounding)
+{
+  // In double precision, where rounding is negligible, 1 and 2 threads agree closely: the
+  // parallel passes compute the same thing.
+  const std::vector<double> serial = trainingPass<double> (1), parallel = trainingPass<double> (2);
+  ASSERT_EQ (serial.size (), parallel.size ());
   double diff = 0, norm = 0;
-  for (std::size_t i = 0; i < first.size (); ++i) {
-    diff += double (first[i] - serial[i]) * (first[i] - serial[i]);
-    norm += double (first[i]) * first[i];
+  for (std::size_t i = 0; i < serial.size (); ++i) {
+    diff += (serial[i] - parallel[i]) * (serial[i] - parallel[i]);
+    norm += serial[i] * serial[i];
   }
-  EXPECT_LT (std::sqrt (diff / norm), 2e-3);
+  EXPECT_LT (std::sqrt (diff / norm), 1e-10);
 }
 
 TEST (PointNet, RejectsBadInput)

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+
 namespace pcl {
 namespace symmatch {
 
@@ -26,14 +28,22 @@ gemmImpl (Eigen::Index m, Eigen::Index n, Scalar alpha, const GemmOperand<Scalar
     c.setZero ();  // so that beta = 0 ignores whatever c held, NaN included
   else if (beta != Scalar (1))
     c *= beta;
-  if (!a.transposed && !b.transposed)
-    c.noalias () += alpha * am * bm;
-  else if (a.transposed && !b.transposed)
-    c.noalias () += alpha * am.transpose () * bm;
-  else if (!a.transposed && b.transposed)
-    c.noalias () += alpha * am * bm.transpose ();
-  else
-    c.noalias () += alpha * am.transpose () * bm.transpose ();
+  // Tall products go in blocks of rows: Eigen's parallel product packs all rows of op(A) at
+  // once, and for 50k-point batches that buffer is so large that the allocator maps fresh
+  // pages for it on every call. Blocks keep it small enough to be recycled.
+  constexpr Eigen::Index kRowBlock = 4096;
+  for (Eigen::Index r0 = 0; r0 < m; r0 += kRowBlock) {
+    const Eigen::Index rows = std::min (kRowBlock, m - r0);
+    auto block = c.middleRows (r0, rows);
+    if (!a.transposed && !b.transposed)
+      block.noalias () += alpha * am.middleRows (r0, rows) * bm;
+    else if (a.transposed && !b.transposed)
+      block.noalias () += alpha * am.middleCols (r0, rows).transpose () * bm;
+    else if (!a.transposed && b.transposed)
+      block.noalias () += alpha * am.middleRows (r0, rows) * bm.transpose ();
+    else
+      block.noalias () += alpha * am.middleCols (r0, rows).transpose () * bm.transpose ();
+  }
 }
 
 }  // namespace

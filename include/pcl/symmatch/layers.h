@@ -68,39 +68,50 @@ struct BatchNormCache
 constexpr double kBatchNormEps = 1e-5;
 constexpr double kBatchNormMomentum = 0.1;
 
-/** \brief z = x W^T + b. */
+/** \brief z = x W^T, plus b when add_bias. A layer followed by batch norm leaves the bias to
+  * the batch norm functions, which fold it into their per-channel shift (one pass less).
+  */
 template <typename Scalar>
 void
-linearForward (const MatrixT<Scalar>& x, const LinearView<Scalar>& layer, MatrixT<Scalar>& z, int threads = 1);
+linearForward (const MatrixT<Scalar>& x, const LinearView<Scalar>& layer, MatrixT<Scalar>& z, int threads = 1,
+               bool add_bias = true);
 
-/** \brief Adds dW += dz^T x and db += column sums of dz; when dx is given, dx = dz W. */
+/** \brief Adds dW += dz^T x and, when bias_gradient, db += column sums of dz; when dx is
+  * given, dx = dz W. Before batch norm the bias gradient is exactly zero (batch norm removes
+  * any constant shift), so hidden layers skip it.
+  */
 template <typename Scalar>
 void
 linearBackward (const MatrixT<Scalar>& x, const MatrixT<Scalar>& dz, const LinearView<Scalar>& layer,
-                LinearGrad<Scalar>& grad, MatrixT<Scalar>* dx, int threads = 1);
+                LinearGrad<Scalar>& grad, MatrixT<Scalar>* dx, int threads = 1, bool bias_gradient = true);
 
-/** \brief Training batch norm over the rows of z, then ReLU; z is consumed (moved into the
-  * cache). Batch norm and ReLU are fused so that each channel is read and written once.
+/** \brief Training batch norm over the rows of cache.normalized (z = x W^T, without the
+  * linear bias), then ReLU, in place; cache.mean is the batch mean of z + bias, as PyTorch's
+  * running mean expects. Batch norm and ReLU are fused so that each channel is read and
+  * written once.
   */
 template <typename Scalar>
 void
-batchNormReluForward (MatrixT<Scalar>& z, const BatchNormView<Scalar>& bn, BatchNormCache<Scalar>& cache,
-                      int threads);
+batchNormReluForward (const Eigen::Map<const VectorT<Scalar>>& bias, const BatchNormView<Scalar>& bn,
+                      BatchNormCache<Scalar>& cache, int threads);
 
-/** \brief Inference batch norm with running statistics, then ReLU, in place. */
+/** \brief Inference batch norm of z + bias with running statistics, then ReLU, in place. */
 template <typename Scalar>
 void
-batchNormReluInference (MatrixT<Scalar>& z, const BatchNormView<Scalar>& bn,
+batchNormReluInference (MatrixT<Scalar>& z, const Eigen::Map<const VectorT<Scalar>>& bias,
+                        const BatchNormView<Scalar>& bn,
                         const Eigen::Map<const VectorT<Scalar>>& running_mean,
                         const Eigen::Map<const VectorT<Scalar>>& running_var, int threads);
 
-/** \brief Backward of batchNormReluForward: d (gradient w.r.t. the activation) becomes the
-  * gradient w.r.t. z in place; adds the scale and shift gradients.
+/** \brief Backward of batchNormReluForward, in the cache's own memory: on entry
+  * cache.activation holds the gradient w.r.t. the activation, on return cache.normalized
+  * holds the gradient w.r.t. z; adds the scale and shift gradients. The backward pass thus
+  * allocates nothing, and the cache is spent.
   */
 template <typename Scalar>
 void
-batchNormReluBackward (const BatchNormCache<Scalar>& cache, const BatchNormView<Scalar>& bn,
-                       BatchNormGrad<Scalar>& grad, MatrixT<Scalar>& d, int threads);
+batchNormReluBackward (BatchNormCache<Scalar>& cache, const BatchNormView<Scalar>& bn, BatchNormGrad<Scalar>& grad,
+                       int threads);
 
 /** \brief running = (1 - momentum) running + momentum batch, with the unbiased variance. */
 template <typename Scalar>

@@ -121,10 +121,11 @@ public:
 
   /** \brief Backward pass of the last forward: adds the parameter gradients of
     * d_embedding (points x embedding_size) to getGradients(); when d_points is given it
-    * receives the gradient with respect to the input coordinates.
+    * receives the gradient with respect to the input coordinates. Works in the tape's
+    * memory, so a tape serves one backward pass.
     */
   void
-  backward (const Tape& tape, const Matrix& d_embedding, Matrix* d_points = nullptr);
+  backward (Tape& tape, const Matrix& d_embedding, Matrix* d_points = nullptr);
 
   /** \brief Floating-point operations of the matrix products of one forward pass. */
   double

@@ -100,7 +100,11 @@ private:
   PointNet<Scalar>& network_;
   LossOptions options_;
   Random random_;
+  // Kept from step to step: the n x n maps are too large for the allocator to recycle, and
+  // fresh pages cost more than the arithmetic on them.
   typename PointNet<Scalar>::Tape tape_;
+  MatrixT<Scalar> points_, d_embedding_;
+  RowMatrixT<Scalar> s_xy_, ds_xy_, s_aux_, ds_aux_, s_rows_, ds_rows_;
 };
 
 }  // namespace symmatch

@@ -11,20 +11,23 @@ namespace symmatch {
 
 template <typename Scalar>
 void
-linearForward (const MatrixT<Scalar>& x, const LinearView<Scalar>& layer, MatrixT<Scalar>& z, int threads)
+linearForward (const MatrixT<Scalar>& x, const LinearView<Scalar>& layer, MatrixT<Scalar>& z, int threads,
+               bool add_bias)
 {
   z.resize (x.rows (), layer.weight.rows ());
   multiply (x, layer.weight.transpose (), z, Scalar (1), Scalar (0), threads);
-  z.rowwise () += layer.bias.transpose ();
+  if (add_bias)
+    z.rowwise () += layer.bias.transpose ();
 }
 
 template <typename Scalar>
 void
 linearBackward (const MatrixT<Scalar>& x, const MatrixT<Scalar>& dz, const LinearView<Scalar>& layer,
-                LinearGrad<Scalar>& grad, MatrixT<Scalar>* dx, int threads)
+                LinearGrad<Scalar>& grad, MatrixT<Scalar>* dx, int threads, bool bias_gradient)
 {
   multiply (dz.transpose (), x, grad.weight, Scalar (1), Scalar (1), threads);
-  grad.bias += dz.colwise ().sum ().transpose ();
+  if (bias_gradient)
+    grad.bias += dz.colwise ().sum ().transpose ();
   if (dx) {
     dx->resize (dz.rows (), layer.weight.cols ());
     multiply (dz, layer.weight, *dx, Scalar (1), Scalar (0), threads);
@@ -33,11 +36,10 @@ linearBackward (const MatrixT<Scalar>& x, const MatrixT<Scalar>& dz, const Linea
 
 template <typename Scalar>
 void
-batchNormReluForward (MatrixT<Scalar>& z, const BatchNormView<Scalar>& bn, BatchNormCache<Scalar>& cache,
-                      int threads)
+batchNormReluForward (const Eigen::Map<const VectorT<Scalar>>& bias, const BatchNormView<Scalar>& bn,
+                      BatchNormCache<Scalar>& cache, int threads)
 {
-  const Eigen::Index rows = z.rows (), channels = z.cols ();
-  cache.normalized = std::move (z);
+  const Eigen::Index rows = cache.normalized.rows (), channels = cache.normalized.cols ();
   cache.activation.resize (rows, channels);
   cache.mean.resize (channels);
   cache.var.resize (channels);
@@ -51,7 +53,7 @@ batchNormReluForward (MatrixT<Scalar>& z, const BatchNormView<Scalar>& bn, Batch
     const Scalar inv_std = Scalar (1) / std::sqrt (var + Scalar (kBatchNormEps));
     column = (column - mean) * inv_std;
     cache.activation.col (c).array () = (bn.scale[c] * column + bn.shift[c]).max (Scalar (0));
-    cache.mean[c] = mean;
+    cache.mean[c] = mean + bias[c];
     cache.var[c] = var;
     cache.inv_std[c] = inv_std;
   }
@@ -59,7 +61,8 @@ batchNormReluForward (MatrixT<Scalar>& z, const BatchNormView<Scalar>& bn, Batch
 
 template <typename Scalar>
 void
-batchNormReluInference (MatrixT<Scalar>& z, const BatchNormView<Scalar>& bn,
+batchNormReluInference (MatrixT<Scalar>& z, const Eigen::Map<const VectorT<Scalar>>& bias,
+                        const BatchNormView<Scalar>& bn,
                         const Eigen::Map<const VectorT<Scalar>>& running_mean,
                         const Eigen::Map<const VectorT<Scalar>>& running_var, int threads)
 {
@@ -67,29 +70,41 @@ batchNormReluInference (MatrixT<Scalar>& z, const BatchNormView<Scalar>& bn,
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (Eigen::Index c = 0; c < channels; ++c) {
     const Scalar gain = bn.scale[c] / std::sqrt (running_var[c] + Scalar (kBatchNormEps));
-    const Scalar offset = bn.shift[c] - gain * running_mean[c];
+    const Scalar offset = bn.shift[c] + gain * (bias[c] - running_mean[c]);
     z.col (c).array () = (gain * z.col (c).array () + offset).max (Scalar (0));
   }
 }
 
 template <typename Scalar>
 void
-batchNormReluBackward (const BatchNormCache<Scalar>& cache, const BatchNormView<Scalar>& bn,
-                       BatchNormGrad<Scalar>& grad, MatrixT<Scalar>& d, int threads)
+batchNormReluBackward (BatchNormCache<Scalar>& cache, const BatchNormView<Scalar>& bn, BatchNormGrad<Scalar>& grad,
+                       int threads)
 {
-  const Eigen::Index rows = d.rows (), channels = d.cols ();
+  const Eigen::Index rows = cache.normalized.rows (), channels = cache.normalized.cols ();
   const Scalar inv_rows = Scalar (1) / Scalar (rows);
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (Eigen::Index c = 0; c < channels; ++c) {
-    auto xhat = cache.normalized.col (c).array ();
-    // Gradient through the ReLU: zero where the activation was clipped.
-    auto dy = (cache.activation.col (c).array () > Scalar (0)).select (d.col (c).array (), Scalar (0));
-    const Scalar sum_dy = dy.sum ();
-    const Scalar sum_dy_xhat = (dy * xhat).sum ();
+    Scalar* xhat = cache.normalized.col (c).data ();
+    const Scalar* d_act = cache.activation.col (c).data ();
+    const Scalar scale = bn.scale[c], shift = bn.shift[c];
+    // Through the ReLU: zero where the forward pass clipped (recomputed as it was computed).
+    // Plain loops: omp simd lets the compiler vectorise the masked sums.
+    Scalar sum_dy = 0, sum_dy_xhat = 0;
+#pragma omp simd reduction(+ : sum_dy, sum_dy_xhat)
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      const Scalar dy = scale * xhat[i] + shift > Scalar (0) ? d_act[i] : Scalar (0);
+      sum_dy += dy;
+      sum_dy_xhat += dy * xhat[i];
+    }
     grad.shift[c] += sum_dy;
     grad.scale[c] += sum_dy_xhat;
-    const Scalar factor = bn.scale[c] * cache.inv_std[c];
-    d.col (c).array () = factor * (dy - inv_rows * sum_dy - xhat * (inv_rows * sum_dy_xhat));
+    const Scalar factor = scale * cache.inv_std[c];
+    const Scalar mean_dy = inv_rows * sum_dy, mean_dy_xhat = inv_rows * sum_dy_xhat;
+#pragma omp simd
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      const Scalar dy = scale * xhat[i] + shift > Scalar (0) ? d_act[i] : Scalar (0);
+      xhat[i] = factor * (dy - mean_dy - xhat[i] * mean_dy_xhat);
+    }
   }
 }
 

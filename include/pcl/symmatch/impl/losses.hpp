@@ -55,15 +55,24 @@ commSupLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& sym_x, const s
     PCL_ERROR ("[pcl::symmatch::commSupLoss] symmetry maps disagree with the soft map in size\n");
     return std::numeric_limits<Scalar>::quiet_NaN ();
   }
-  // A = T_X S - S T_Y: row i of T_X S is row sym_x[i] of S; S T_Y adds column l into sym_y[l].
-  RowMatrixT<Scalar> a (nx, ny);
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (Eigen::Index i = 0; i < nx; ++i) {
-    a.row (i) = s.row (sym_x[i]);
+  // A = T_X S - S T_Y: row i of T_X S is row sym_x[i] of S; S T_Y adds column l into
+  // sym_y[l]. Rows of A are recomputed where needed rather than stored: A is as large as S.
+  const auto row_of_a = [&] (Eigen::Index i, VectorT<Scalar>& a) {
+    a = s.row (sym_x[i]).transpose ();
     for (Eigen::Index l = 0; l < ny; ++l)
-      a (i, sym_y[l]) -= s (i, l);
+      a[sym_y[l]] -= s (i, l);
+  };
+  VectorT<Scalar> row_norms (nx);
+#pragma omp parallel num_threads(threads)
+  {
+    VectorT<Scalar> a;
+#pragma omp for schedule(static)
+    for (Eigen::Index i = 0; i < nx; ++i) {
+      row_of_a (i, a);
+      row_norms[i] = a.squaredNorm ();
+    }
   }
-  const Scalar norm = a.norm ();
+  const Scalar norm = std::sqrt (row_norms.sum ());
   if (ds && norm > Scalar (0)) {
     // dS = T_X^T G - G T_Y^T with G = A / |A|: rows of G scattered back to sym_x, columns
     // gathered from sym_y. The scatter goes through each row's preimages so that threads
@@ -77,12 +86,19 @@ commSupLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& sym_x, const s
     for (Eigen::Index i = 0; i < nx; ++i)
       preimage[fill[sym_x[i]]++] = int (i);
     const Scalar g = weight / norm;
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (Eigen::Index l = 0; l < nx; ++l) {
-      for (int k = start[l]; k < start[l + 1]; ++k)
-        ds->row (l) += g * a.row (preimage[k]);
-      for (Eigen::Index j = 0; j < ny; ++j)
-        (*ds) (l, j) -= g * a (l, sym_y[j]);
+#pragma omp parallel num_threads(threads)
+    {
+      VectorT<Scalar> a;
+#pragma omp for schedule(static)
+      for (Eigen::Index l = 0; l < nx; ++l) {
+        for (int k = start[l]; k < start[l + 1]; ++k) {
+          row_of_a (preimage[k], a);
+          ds->row (l) += g * a.transpose ();
+        }
+        row_of_a (l, a);
+        for (Eigen::Index j = 0; j < ny; ++j)
+          (*ds) (l, j) -= g * a[sym_y[j]];
+      }
     }
   }
   return norm;

@@ -217,24 +217,32 @@ PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Ta
     tape->global_layers.resize (global_slots_.size ());
     tape->head_layers.resize (head_slots_.size ());
   }
-  // Inference alternates between two buffers; training keeps every activation in the tape.
+  // Inference alternates between two buffers; training writes every layer into the tape
+  // (whose matrices keep their memory from one step to the next).
   Matrix ping, pong;
-  const auto next_buffer = [&] (const Matrix* current) -> Matrix& { return current == &ping ? pong : ping; };
+  const auto output = [&] (const Matrix* input, BatchNormCache<Scalar>* cache) -> Matrix& {
+    return cache ? cache->normalized : input == &ping ? pong : ping;
+  };
   const auto activate = [&] (const LayerSlots& s, Matrix& z, BatchNormCache<Scalar>* cache) -> const Matrix* {
+    const LinearView<Scalar> layer = linear (s);
     if (cache) {
-      batchNormReluForward (z, batchNorm (s), *cache, threads);
+      batchNormReluForward (layer.bias, batchNorm (s), *cache, threads);
       return &cache->activation;
     }
-    batchNormReluInference (z, batchNorm (s), Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.mean, s.out),
+    batchNormReluInference (z, layer.bias, batchNorm (s),
+                            Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.mean, s.out),
                             Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.var, s.out), threads);
     return &z;
   };
+  using Caches = std::vector<BatchNormCache<Scalar>> Tape::*;
+  const auto cache = [&] (Caches caches, std::size_t l) { return training ? &((*tape).*caches)[l] : nullptr; };
 
   const Matrix* x = &points;
   for (std::size_t l = 0; l < point_slots_.size (); ++l) {
-    Matrix& z = next_buffer (x);
-    linearForward (*x, linear (point_slots_[l]), z, threads);
-    x = activate (point_slots_[l], z, training ? &tape->point_layers[l] : nullptr);
+    BatchNormCache<Scalar>* c = cache (&Tape::point_layers, l);
+    Matrix& z = output (x, c);
+    linearForward (*x, linear (point_slots_[l]), z, threads, false);
+    x = activate (point_slots_[l], z, c);
   }
   const Matrix& features = *x;  // the per-point feature that is pooled and that the head sees
   const Eigen::Index local_width = features.cols ();
@@ -251,9 +259,11 @@ PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Ta
 
   Matrix global = pooled;  // one row per cloud
   for (std::size_t l = 0; l < global_slots_.size (); ++l) {
+    BatchNormCache<Scalar>* c = cache (&Tape::global_layers, l);
     Matrix z;
-    linearForward (global, linear (global_slots_[l]), z, threads);
-    global = *activate (global_slots_[l], z, training ? &tape->global_layers[l] : nullptr);
+    Matrix& out = c ? c->normalized : z;
+    linearForward (global, linear (global_slots_[l]), out, threads, false);
+    global = *activate (global_slots_[l], out, c);
   }
 
   // First head layer on [feature | global]: the global part is computed once per cloud.
@@ -262,17 +272,18 @@ PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Ta
   Matrix head_global (clouds, first.out);
   multiply (global, first_layer.weight.rightCols (global.cols ()).transpose (), head_global, Scalar (1), Scalar (0),
             threads);
-  head_global.rowwise () += first_layer.bias.transpose ();
-  Matrix& z0 = next_buffer (x);
+  BatchNormCache<Scalar>* c0 = cache (&Tape::head_layers, 0);
+  Matrix& z0 = output (x, c0);
   z0.resize (features.rows (), first.out);
   multiply (features, first_layer.weight.leftCols (local_width).transpose (), z0, Scalar (1), Scalar (0), threads);
   for (int b = 0; b < clouds; ++b)
     z0.middleRows (offsets[b], offsets[b + 1] - offsets[b]).rowwise () += head_global.row (b);
-  x = activate (first, z0, training ? &tape->head_layers[0] : nullptr);
+  x = activate (first, z0, c0);
   for (std::size_t l = 1; l < head_slots_.size (); ++l) {
-    Matrix& z = next_buffer (x);
-    linearForward (*x, linear (head_slots_[l]), z, threads);
-    x = activate (head_slots_[l], z, training ? &tape->head_layers[l] : nullptr);
+    BatchNormCache<Scalar>* c = cache (&Tape::head_layers, l);
+    Matrix& z = output (x, c);
+    linearForward (*x, linear (head_slots_[l]), z, threads, false);
+    x = activate (head_slots_[l], z, c);
   }
 
   Matrix raw;
@@ -287,77 +298,77 @@ PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Ta
 
 template <typename Scalar>
 void
-PointNet<Scalar>::backward (const Tape& tape, const Matrix& d_embedding, Matrix* d_points)
+PointNet<Scalar>::backward (Tape& tape, const Matrix& d_embedding, Matrix* d_points)
 {
+  // Every gradient goes into the tape's memory of the same shape: the gradient w.r.t. a
+  // layer's activation replaces that activation once the next layer's weight gradient has
+  // used it, and batchNormReluBackward turns it into the gradient w.r.t. z in place.
   const std::vector<int>& offsets = tape.offsets;
   const int clouds = int (offsets.size ()) - 1;
+  const auto backward_hidden = [&] (const LayerSlots& s, BatchNormCache<Scalar>& cache) -> Matrix& {
+    BatchNormGrad<Scalar> bn_grad = batchNormGrad (s);
+    batchNormReluBackward (cache, batchNorm (s), bn_grad, threads_);
+    return cache.normalized;
+  };
 
-  Matrix d, d_in;
-  normalizeRowsBackward (tape.raw, tape.embedding, d_embedding, d);
+  Matrix d_raw;
+  normalizeRowsBackward (tape.raw, tape.embedding, d_embedding, d_raw);
   {
+    Matrix& head_out = tape.head_layers.back ().activation;
     LinearGrad<Scalar> grad = linearGrad (output_slots_);
-    linearBackward (tape.head_layers.back ().activation, d, linear (output_slots_), grad, &d_in, threads_);
-    d.swap (d_in);
+    linearBackward (head_out, d_raw, linear (output_slots_), grad, &head_out, threads_);
   }
   for (std::size_t l = head_slots_.size () - 1; l > 0; --l) {
-    BatchNormGrad<Scalar> bn_grad = batchNormGrad (head_slots_[l]);
-    batchNormReluBackward (tape.head_layers[l], batchNorm (head_slots_[l]), bn_grad, d, threads_);
+    const Matrix& dz = backward_hidden (head_slots_[l], tape.head_layers[l]);
+    Matrix& input = tape.head_layers[l - 1].activation;
     LinearGrad<Scalar> grad = linearGrad (head_slots_[l]);
-    linearBackward (tape.head_layers[l - 1].activation, d, linear (head_slots_[l]), grad, &d_in, threads_);
-    d.swap (d_in);
+    linearBackward (input, dz, linear (head_slots_[l]), grad, &input, threads_, false);
   }
 
   // First head layer: split the gradient between the per-point and the per-cloud input.
-  const Matrix& features = tape.point_layers.back ().activation;
+  Matrix& features = tape.point_layers.back ().activation;
   const Matrix& global = global_slots_.empty () ? tape.pooled : tape.global_layers.back ().activation;
   const Eigen::Index local_width = features.cols ();
   Matrix d_global (clouds, global.cols ());
   {
     const LayerSlots& first = head_slots_.front ();
-    BatchNormGrad<Scalar> bn_grad = batchNormGrad (first);
-    batchNormReluBackward (tape.head_layers[0], batchNorm (first), bn_grad, d, threads_);
+    const Matrix& dz = backward_hidden (first, tape.head_layers[0]);
     Matrix d_cloud (clouds, first.out);
     for (int b = 0; b < clouds; ++b)
-      d_cloud.row (b) = d.middleRows (offsets[b], offsets[b + 1] - offsets[b]).colwise ().sum ();
+      d_cloud.row (b) = dz.middleRows (offsets[b], offsets[b + 1] - offsets[b]).colwise ().sum ();
     const LinearView<Scalar> layer = linear (first);
     LinearGrad<Scalar> grad = linearGrad (first);
-    multiply (d.transpose (), features, grad.weight.leftCols (local_width), Scalar (1), Scalar (1), threads_);
+    multiply (dz.transpose (), features, grad.weight.leftCols (local_width), Scalar (1), Scalar (1), threads_);
     multiply (d_cloud.transpose (), global, grad.weight.rightCols (global.cols ()), Scalar (1), Scalar (1), threads_);
-    grad.bias += d_cloud.colwise ().sum ().transpose ();
-    d_in.resize (d.rows (), local_width);
-    multiply (d, layer.weight.leftCols (local_width), d_in, Scalar (1), Scalar (0), threads_);
-    d.swap (d_in);
+    multiply (dz, layer.weight.leftCols (local_width), features, Scalar (1), Scalar (0), threads_);
     multiply (d_cloud, layer.weight.rightCols (global.cols ()), d_global, Scalar (1), Scalar (0), threads_);
   }
 
   for (std::size_t l = global_slots_.size (); l-- > 0;) {
-    BatchNormGrad<Scalar> bn_grad = batchNormGrad (global_slots_[l]);
-    batchNormReluBackward (tape.global_layers[l], batchNorm (global_slots_[l]), bn_grad, d_global, threads_);
+    BatchNormCache<Scalar>& cache = tape.global_layers[l];
+    cache.activation = d_global;
+    const Matrix& dz = backward_hidden (global_slots_[l], cache);
     const Matrix& input = l > 0 ? tape.global_layers[l - 1].activation : tape.pooled;
     LinearGrad<Scalar> grad = linearGrad (global_slots_[l]);
-    Matrix d_prev;
-    linearBackward (input, d_global, linear (global_slots_[l]), grad, &d_prev, threads_);
-    d_global.swap (d_prev);
+    linearBackward (input, dz, linear (global_slots_[l]), grad, &d_global, threads_, false);
   }
 
   // Max-pool: each cloud's gradient goes to the point that won the pool.
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (Eigen::Index c = 0; c < local_width; ++c)
     for (int b = 0; b < clouds; ++b)
-      d (tape.argmax (b, c), c) += d_global (b, c);
+      features (tape.argmax (b, c), c) += d_global (b, c);
 
   for (std::size_t l = point_slots_.size (); l-- > 0;) {
-    BatchNormGrad<Scalar> bn_grad = batchNormGrad (point_slots_[l]);
-    batchNormReluBackward (tape.point_layers[l], batchNorm (point_slots_[l]), bn_grad, d, threads_);
-    const Matrix& input = l > 0 ? tape.point_layers[l - 1].activation : tape.points;
+    const Matrix& dz = backward_hidden (point_slots_[l], tape.point_layers[l]);
     LinearGrad<Scalar> grad = linearGrad (point_slots_[l]);
-    const bool need_input_grad = l > 0 || d_points != nullptr;
-    linearBackward (input, d, linear (point_slots_[l]), grad, need_input_grad ? &d_in : nullptr, threads_);
-    if (need_input_grad)
-      d.swap (d_in);
+    if (l > 0) {
+      Matrix& input = tape.point_layers[l - 1].activation;
+      linearBackward (input, dz, linear (point_slots_[l]), grad, &input, threads_, false);
+    }
+    else
+      linearBackward (tape.points, dz, linear (point_slots_[l]), grad, d_points, threads_, false);
   }
-  if (d_points)
-    *d_points = std::move (d);
 }
 
 template <typename Scalar>

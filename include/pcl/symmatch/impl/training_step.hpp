@@ -79,7 +79,8 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
   for (const auto& pair : batch)
     for (int c = 0; c < per_pair; ++c)
       offsets.push_back (offsets.back () + int (c < per_pair / 2 ? pair.x.rows () : pair.y.rows ()));
-  Matrix points (offsets.back (), 3);
+  Matrix& points = points_;
+  points.resize (offsets.back (), 3);
   for (std::size_t p = 0; p < batch.size (); ++p) {
     const int* o = &offsets[p * per_pair];
     points.middleRows (o[0], batch[p].x.rows ()) = batch[p].x;
@@ -97,9 +98,11 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
   const Scalar tau = Scalar (options_.tau), gamma = Scalar (options_.gamma);
   const Scalar weight = Scalar (1) / Scalar (batch.size ());  // the batch loss is the mean over pairs
   const Matrix& embedding = tape_.embedding;
-  Matrix d_embedding = Matrix::Zero (embedding.rows (), embedding.cols ());
+  Matrix& d_embedding = d_embedding_;
+  d_embedding.setZero (embedding.rows (), embedding.cols ());
   values = LossValues ();
-  RowMatrix s_xy, ds_xy, s_aux, ds_aux, s_rows, ds_rows;
+  RowMatrix &s_xy = s_xy_, &ds_xy = ds_xy_, &s_aux = s_aux_, &ds_aux = ds_aux_, &s_rows = s_rows_,
+            &ds_rows = ds_rows_;
   for (std::size_t p = 0; p < batch.size (); ++p) {
     const TrainingPair<Scalar>& pair = batch[p];
     const int* o = &offsets[p * per_pair];

@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every test/test_*.cpp is one gtest suite, linked against the library.
+file(GLOB SYMMATCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(source ${SYMMATCH_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE pcl_symmatch GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600)
+endforeach()
+
+# Downstream test: install the package and build a consumer with find_package(pcl_symmatch).
+add_test(NAME downstream_find_package
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream_test.sh
+          ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/downstream_work)
+# ctest doesn't build: report "Not Run" instead of an install error when the library is missing.
+set_tests_properties(downstream_find_package PROPERTIES
+  REQUIRED_FILES $<TARGET_FILE:pcl_symmatch> TIMEOUT 600)

@@ -1,0 +1,284 @@
+#include "gradient_check.h"
+
+#include <pcl/symmatch/input_normalization.h>
+#include <pcl/symmatch/synthetic_figure.h>
+#include <pcl/symmatch/training_step.h>
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+using namespace pcl::symmatch;
+using pcl::symmatch::test::expectGradientMatches;
+using pcl::symmatch::test::randomMatrix;
+
+namespace {
+
+PointNetConfig
+tinyConfig ()
+{
+  PointNetConfig config;
+  config.point_widths = {5, 6};
+  config.global_widths = {4};
+  config.head_widths = {6};
+  config.embedding_size = 3;
+  return config;
+}
+
+// Two small pairs with arbitrary ground truth: every loss term is exercised, none is zero.
+std::vector<TrainingPair<double>>
+smallBatch ()
+{
+  Random random (1);
+  std::vector<TrainingPair<double>> batch (2);
+  const int sizes[2][2] = {{7, 6}, {5, 8}};
+  for (int p = 0; p < 2; ++p) {
+    TrainingPair<double>& pair = batch[p];
+    const int nx = sizes[p][0], ny = sizes[p][1];
+    pair.x = randomMatrix<MatrixT<double>> (nx, 3, random);
+    pair.y = randomMatrix<MatrixT<double>> (ny, 3, random);
+    for (int i = 0; i < nx; ++i) {
+      pair.map_xy.push_back (int (random.uniformIndex (ny)));
+      pair.sym_x.push_back (nx - 1 - i);
+    }
+    for (int i = 0; i < ny; ++i)
+      pair.sym_y.push_back (int (random.uniformIndex (ny)));
+  }
+  return batch;
+}
+
+void
+checkEndToEndGradient (Objective objective, int comm_rows)
+{
+  PointNet<double> network (tinyConfig ());
+  network.initialize (2);
+  LossOptions options;
+  options.objective = objective;
+  options.gamma = 0.7;
+  options.comm_rows = comm_rows;
+  TrainingStep<double> step (network, options, 3);
+  const std::vector<TrainingPair<double>> batch = smallBatch ();
+  LossValues values;
+  // The same rows for every evaluation, so that the sampled loss is one fixed function.
+  const auto loss = [&] {
+    step.getRandom ().setSeed (4);
+    EXPECT_TRUE (step.computeGradients (batch, values));
+    return values.total;
+  };
+  loss ();
+  EXPECT_GT (values.nn, 0);
+  if (objective != Objective::NN)
+    EXPECT_GT (values.regularizer, 0);
+  const std::vector<double> analytic = network.getGradients ();
+  expectGradientMatches (network.getParameters ().data (), network.getParameters ().size (), loss,
+                         analytic.data ());
+}
+
+// Mean distance, as a fraction of the figure's height, between each point's predicted
+// match and its true match (the identity) under nearest neighbours in embedding space.
+double
+mapError (const Eigen::MatrixXf& phi_x, const Eigen::MatrixXf& phi_y, const Eigen::MatrixXf& points_y,
+          float height)
+{
+  double total = 0;
+  for (Eigen::Index i = 0; i < phi_x.rows (); ++i) {
+    Eigen::Index best;
+    (phi_y.rowwise () - phi_x.row (i)).rowwise ().squaredNorm ().minCoeff (&best);
+    total += (points_y.row (best) - points_y.row (i)).norm ();
+  }
+  return total / double (phi_x.rows ()) / height;
+}
+
+}  // namespace
+
+TEST (TrainingStep, NnGradientMatchesFiniteDifferences) { checkEndToEndGradient (Objective::NN, 0); }
+TEST (TrainingStep, NnSymGradientMatchesFiniteDifferences) { checkEndToEndGradient (Objective::NN_NNSYM, 0); }
+TEST (TrainingStep, SupervisedGradientMatchesFiniteDifferences) { checkEndToEndGradient (Objective::SUP, 0); }
+TEST (TrainingStep, UnsupervisedGradientMatchesFiniteDifferences) { checkEndToEndGradient (Objective::UNSUP, 0); }
+TEST (TrainingStep, SampledUnsupervisedGradientMatchesFiniteDifferences)
+{
+  checkEndToEndGradient (Objective::UNSUP, 3);
+}
+
+TEST (TrainingStep, TotalsWeighTheTermsAsTheMethodSays)
+{
+  PointNet<double> network (tinyConfig ());
+  network.initialize (5);
+  const std::vector<TrainingPair<double>> batch = smallBatch ();
+  for (Objective objective : {Objective::NN, Objective::NN_NNSYM, Objective::SUP, Objective::UNSUP}) {
+    LossOptions options;
+    options.objective = objective;
+    options.gamma = defaultGamma (objective);
+    options.comm_rows = 0;
+    TrainingStep<double> step (network, options);
+    LossValues values;
+    ASSERT_TRUE (step.computeGradients (batch, values));
+    EXPECT_NEAR (values.total, values.nn + options.gamma * values.regularizer, 1e-12);
+    if (objective == Objective::NN)
+      EXPECT_EQ (values.regularizer, 0.0);
+  }
+  EXPECT_EQ (defaultGamma (Objective::SUP), 1.0);
+  EXPECT_EQ (defaultGamma (Objective::UNSUP), 0.2);
+  Objective parsed;
+  EXPECT_TRUE (parseObjective ("nn_nnsym", parsed));
+  EXPECT_EQ (parsed, Objective::NN_NNSYM);
+  EXPECT_FALSE (parseObjective ("supervised", parsed));
+}
+
+TEST (TrainingStep, RejectsMalformedBatches)
+{
+  PointNet<double> network (tinyConfig ());
+  LossOptions options;
+  TrainingStep<double> step (network, options);
+  LossValues values;
+  EXPECT_FALSE (step.computeGradients ({}, values));
+  std::vector<TrainingPair<double>> batch = smallBatch ();
+  batch[0].map_xy.pop_back ();
+  EXPECT_FALSE (step.computeGradients (batch, values));
+  batch = smallBatch ();
+  batch[1].map_xy[0] = 100;
+  EXPECT_FALSE (step.computeGradients (batch, values));
+  batch = smallBatch ();
+  batch[0].sym_y.clear ();  // the supervised objective needs both symmetries
+  EXPECT_FALSE (step.computeGradients (batch, values));
+  batch = smallBatch ();
+  batch[0].x (1, 1) = std::numeric_limits<double>::quiet_NaN ();
+  EXPECT_FALSE (step.computeGradients (batch, values));
+  batch = smallBatch ();
+  batch[0].y.resize (0, 3);
+  EXPECT_FALSE (step.computeGradients (batch, values));
+  EXPECT_TRUE (step.computeGradients (smallBatch (), values));
+
+  options.tau = 0;
+  TrainingStep<double> bad_tau (network, options);
+  EXPECT_FALSE (bad_tau.computeGradients (smallBatch (), values));
+}
+
+TEST (Adam, FollowsPyTorchsUpdate)
+{
+  // Hand-computed PyTorch steps for one parameter with gradients 0.5 then -1.
+  Adam<double>::Options options;
+  options.learning_rate = 0.1;
+  Adam<double> adam (1, options);
+  std::vector<double> p{1.0};
+  adam.step (p, {0.5});
+  // m = 0.05, v = 0.00025; m_hat / (sqrt(v_hat) + eps) = 0.5 / (0.5 + 1e-8).
+  EXPECT_NEAR (p[0], 1.0 - 0.1 * 0.5 / (0.5 + 1e-8), 1e-12);
+  const double after_first = p[0];
+  adam.step (p, {-1.0});
+  const double m = 0.9 * 0.05 + 0.1 * -1.0, v = 0.999 * 0.00025 + 0.001 * 1.0;
+  const double c1 = 1 - 0.81, c2 = 1 - 0.999 * 0.999;
+  EXPECT_NEAR (p[0], after_first - (0.1 / c1) * m / (std::sqrt (v) / std::sqrt (c2) + 1e-8), 1e-12);
+  EXPECT_EQ (adam.getStep (), 2u);
+}
+
+TEST (TrainingStep, TrainingIsBitIdenticalForASeedAndThreadCount)
+{
+  const auto train = [] {
+    PointNetConfig config;
+    config.point_widths = {32, 64};
+    config.global_widths = {32};
+    config.head_widths = {64};
+    PointNet<float> network (config);
+    network.initialize (6);
+    network.setNumberOfThreads (2);
+    LossOptions options;
+    options.objective = Objective::UNSUP;
+    options.comm_rows = 50;
+    TrainingStep<float> step (network, options, 7);
+    Adam<float> adam (network.getParameters ().size (), Adam<float>::Options ());
+    const SyntheticFigure figure (FigureProportions (), 300, 8);
+    std::vector<TrainingPair<float>> batch (2);
+    for (int p = 0; p < 2; ++p) {
+      batch[p].x = figure.computePoints (FigurePose::randomPose (10 + p));
+      batch[p].y = figure.computePoints (FigurePose::randomPose (20 + p));
+      for (int i = 0; i < 300; ++i)
+        batch[p].map_xy.push_back (i);
+    }
+    LossValues values;
+    for (int s = 0; s < 4; ++s)
+      EXPECT_TRUE (step.step (batch, adam, values));
+    std::vector<float> state = network.getParameters ();
+    state.insert (state.end (), network.getBuffers ().begin (), network.getBuffers ().end ());
+    return state;
+  };
+  const std::vector<float> first = train (), second = train ();
+  ASSERT_EQ (first.size (), second.size ());
+  EXPECT_EQ (std::memcmp (first.data (), second.data (), first.size () * sizeof (float)), 0);
+}
+
+TEST (TrainingStep, ShortTrainingOnSyntheticFiguresLearnsTheMap)
+{
+  // A few seconds of supervised training on synthetic figures in random poses: the loss
+  // falls at least 3-fold (measured: 31.1 -> 8.5) and the nearest-neighbour map between two
+  // unseen poses is at least 5 times more accurate than a random map (measured: 0.051 against
+  // 0.347 of the height).
+  const int n = 400;
+  const SyntheticFigure figure (FigureProportions (), n, 11);
+  const float height = figure.getProportions ().getHeight ();
+  InputNormalization normalization;
+  normalization.target_rms = 0.5f;
+  const auto cloud = [&] (std::uint64_t pose_seed) {
+    Eigen::MatrixXf normalized;
+    EXPECT_TRUE (normalization.apply (figure.computePoints (FigurePose::randomPose (pose_seed, 0.8f)), normalized));
+    return normalized;
+  };
+  std::vector<int> identity (n);
+  for (int i = 0; i < n; ++i)
+    identity[i] = i;
+
+  PointNetConfig config;
+  config.point_widths = {64, 64, 128};
+  config.global_widths = {128};
+  config.head_widths = {128, 64};
+  PointNet<float> network (config);
+  network.initialize (12);
+  network.setNumberOfThreads (2);
+  LossOptions options;
+  options.objective = Objective::SUP;
+  TrainingStep<float> step (network, options, 13);
+  Adam<float>::Options adam_options;
+  adam_options.learning_rate = 2e-3;
+  Adam<float> adam (network.getParameters ().size (), adam_options);
+
+  const int steps = 250, pairs = 4;
+  std::vector<double> losses;
+  for (int s = 0; s < steps; ++s) {
+    std::vector<TrainingPair<float>> batch (pairs);
+    for (int p = 0; p < pairs; ++p) {
+      batch[p].x = cloud (1000 + 2 * (s * pairs + p));
+      batch[p].y = cloud (1001 + 2 * (s * pairs + p));
+      batch[p].map_xy = identity;
+      batch[p].sym_x = batch[p].sym_y = figure.getSymmetry ();
+    }
+    LossValues values;
+    ASSERT_TRUE (step.step (batch, adam, values));
+    losses.push_back (values.total);
+  }
+  const auto mean = [&] (int first, int count) {
+    double total = 0;
+    for (int i = first; i < first + count; ++i)
+      total += losses[i];
+    return total / count;
+  };
+  const double initial = mean (0, 10), final = mean (steps - 10, 10);
+  EXPECT_LT (final, initial / 3) << "initial " << initial << ", final " << final;
+
+  const Eigen::MatrixXf test_x = cloud (7), test_y = cloud (8);
+  Eigen::MatrixXf phi_x, phi_y;
+  ASSERT_TRUE (network.embed (test_x, phi_x, 2));
+  ASSERT_TRUE (network.embed (test_y, phi_y, 2));
+  const Eigen::MatrixXf points_y = figure.computePoints (FigurePose::randomPose (8, 0.8f));
+  const double learned = mapError (phi_x, phi_y, points_y, height);
+  // A random map: each point matched to a uniformly drawn point.
+  Random random (14);
+  double random_error = 0;
+  for (int i = 0; i < n; ++i)
+    random_error += (points_y.row (int (random.uniformIndex (n))) - points_y.row (i)).norm ();
+  random_error /= n * double (height);
+  EXPECT_LT (learned, random_error / 5) << "learned " << learned << ", random " << random_error;
+  RecordProperty ("map_error_learned", std::to_string (learned));
+  RecordProperty ("map_error_random", std::to_string (random_error));
+  std::printf ("loss %.2f -> %.2f; map error %.4f (random %.4f) of the height\n", initial, final, learned,
+               random_error);
+}
