@@ -92,7 +92,8 @@ batchNormReluBackward (BatchNormCache<Scalar>& cache, const BatchNormView<Scalar
     Scalar sum_dy = 0, sum_dy_xhat = 0;
 #pragma omp simd reduction(+ : sum_dy, sum_dy_xhat)
     for (Eigen::Index i = 0; i < rows; ++i) {
-      const Scalar dy = scale * xhat[i] + shift > Scalar (0) ? d_act[i] : Scalar (0);
+      const Scalar d = d_act[i];  // loaded unconditionally, so the select needs no branch
+      const Scalar dy = scale * xhat[i] + shift > Scalar (0) ? d : Scalar (0);
       sum_dy += dy;
       sum_dy_xhat += dy * xhat[i];
     }
@@ -102,7 +103,8 @@ batchNormReluBackward (BatchNormCache<Scalar>& cache, const BatchNormView<Scalar
     const Scalar mean_dy = inv_rows * sum_dy, mean_dy_xhat = inv_rows * sum_dy_xhat;
 #pragma omp simd
     for (Eigen::Index i = 0; i < rows; ++i) {
-      const Scalar dy = scale * xhat[i] + shift > Scalar (0) ? d_act[i] : Scalar (0);
+      const Scalar d = d_act[i];
+      const Scalar dy = scale * xhat[i] + shift > Scalar (0) ? d : Scalar (0);
       xhat[i] = factor * (dy - mean_dy - xhat[i] * mean_dy_xhat);
     }
   }
