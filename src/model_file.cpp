@@ -31,8 +31,8 @@ constexpr std::uint32_t kMaxLayers = 64;
 constexpr std::uint32_t kMaxWidth = 65536;  // as PointNetConfig::isValid
 
 /** \brief The table of CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), the checksum
-  * of zlib, PNG and gzip.
-  */
+ * of zlib, PNG and gzip.
+ */
 constexpr std::array<std::uint32_t, 256>
 makeCrcTable ()
 {
@@ -64,7 +64,10 @@ public:
   explicit Writer (std::size_t capacity) { bytes_.reserve (capacity); }
 
   void
-  raw (const char* data, std::size_t size) { bytes_.append (data, size); }
+  raw (const char* data, std::size_t size)
+  {
+    bytes_.append (data, size);
+  }
 
   void
   u32 (std::uint32_t value)
@@ -96,7 +99,10 @@ public:
   }
 
   std::string&
-  bytes () { return bytes_; }
+  bytes ()
+  {
+    return bytes_;
+  }
 
 private:
   std::string bytes_;
@@ -136,9 +142,15 @@ public:
   Reader (const std::string& bytes, std::string& error) : bytes_ (bytes), error_ (error) {}
 
   std::size_t
-  position () const { return position_; }
+  position () const
+  {
+    return position_;
+  }
   std::size_t
-  remaining () const { return bytes_.size () - position_; }
+  remaining () const
+  {
+    return bytes_.size () - position_;
+  }
 
   bool
   skip (std::size_t size, const char* what)
@@ -186,8 +198,8 @@ widthLists (Config& config)
 }
 
 /** \brief Parameter and buffer counts implied by a valid config, computed without
-  * allocating (mirrors the layout documented in point_net.h).
-  */
+ * allocating (mirrors the layout documented in point_net.h).
+ */
 struct Layout
 {
   std::uint64_t parameters = 0, buffers = 0;
@@ -221,8 +233,8 @@ layoutOf (const PointNetConfig& config)
 }
 
 /** \brief Everything loadModel requires of a model's content; shared by loading and
-  * saving so that every saved file loads.
-  */
+ * saving so that every saved file loads.
+ */
 bool
 checkContents (const PointNetConfig& config, const InputNormalization& normalization,
                const std::vector<float>& parameters, const std::vector<float>& buffers, std::string& error)
@@ -298,14 +310,13 @@ readWidths (Reader& reader, const char* name, std::vector<std::uint32_t>& widths
 }
 
 /** \brief A u32 width of the file as the config's int; values beyond the cap, which int
-  * might not hold, are rejected here with isValid's wording.
-  */
+ * might not hold, are rejected here with isValid's wording.
+ */
 bool
 toWidth (std::uint32_t value, const char* name, int& width, std::string& error)
 {
   if (value > kMaxWidth) {
-    error = std::string ("invalid architecture: ") + name + " " + std::to_string (value) +
-            " is outside [1, 65536]";
+    error = std::string ("invalid architecture: ") + name + " " + std::to_string (value) + " is outside [1, 65536]";
     return false;
   }
   width = static_cast<int> (value);
@@ -330,8 +341,7 @@ serializeModel (const EmbeddingModel& model)
   const PointNetConfig& config = network.getConfig ();
   const std::vector<float>& parameters = network.getParameters ();
   const std::vector<float>& buffers = network.getBuffers ();
-  const std::size_t widths =
-      config.point_widths.size () + config.global_widths.size () + config.head_widths.size ();
+  const std::size_t widths = config.point_widths.size () + config.global_widths.size () + config.head_widths.size ();
   Writer writer (40 + 4 * widths + 20 + 4 * (parameters.size () + buffers.size ()));
   writer.raw (kMagic, sizeof kMagic);
   writer.u32 (kVersion);
@@ -464,8 +474,8 @@ saveModel (const EmbeddingModel& model, const std::string& path, std::string& er
   }
   const PointNet<float>& network = model.getNetwork ();
   std::string reason;
-  if (!checkContents (network.getConfig (), model.getNormalization (), network.getParameters (),
-                      network.getBuffers (), reason)) {
+  if (!checkContents (network.getConfig (), model.getNormalization (), network.getParameters (), network.getBuffers (),
+                      reason)) {
     error = "refusing to save a model that could not be loaded: " + reason;
     return false;
   }
@@ -480,9 +490,8 @@ saveModel (const EmbeddingModel& model, const std::string& path, std::string& er
   // mkstemp creates the file 0600; a model is not secret, and replacing a file should not
   // change who may read it.
   struct stat existing;
-  const mode_t mode = (::stat (path.c_str (), &existing) == 0 && S_ISREG (existing.st_mode))
-                          ? existing.st_mode & 07777
-                          : 0644;
+  const mode_t mode =
+      (::stat (path.c_str (), &existing) == 0 && S_ISREG (existing.st_mode)) ? existing.st_mode & 07777 : 0644;
   auto fail = [&] (const std::string& what, int code) {
     ::unlink (temp.c_str ());
     error = what + ": " + std::strerror (code);
@@ -499,8 +508,8 @@ saveModel (const EmbeddingModel& model, const std::string& path, std::string& er
     ::close (fd);
     return fail ("cannot write '" + temp + "'", code);
   }
-  bool written = std::fwrite (bytes.data (), 1, bytes.size (), file) == bytes.size () &&
-                 std::fflush (file) == 0 && ::fsync (::fileno (file)) == 0;
+  bool written = std::fwrite (bytes.data (), 1, bytes.size (), file) == bytes.size () && std::fflush (file) == 0 &&
+                 ::fsync (::fileno (file)) == 0;
   int code = errno;
   if (std::fclose (file) != 0 && written) {
     written = false;

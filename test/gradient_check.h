@@ -14,8 +14,8 @@ namespace symmatch {
 namespace test {
 
 /** \brief Central finite differences of f at the n scalars x[0..n), compared with the
-  * analytic gradient; passes when every component agrees to atol + rtol * max |gradient|.
-  */
+ * analytic gradient; passes when every component agrees to atol + rtol * max |gradient|.
+ */
 inline void
 expectGradientMatches (double* x, std::size_t n, const std::function<double ()>& f, const double* analytic,
                        double step = 1e-6, double rtol = 1e-5, double atol = 1e-8)

@@ -57,15 +57,16 @@ TEST (NnLoss, GradientMatchesFiniteDifferences)
   const std::vector<int> map{0, 5, 2, 2, 1, 3, 4};
   RowMatrix ds = RowMatrix::Zero (7, 6);
   nnLoss (s, points_y, map, &ds, 0.7);
-  expectGradientMatches (s.data (), s.size (), [&] { return 0.7 * nnLoss (s, points_y, map); }, ds.data ());
+  expectGradientMatches (
+      s.data (), s.size (), [&] { return 0.7 * nnLoss (s, points_y, map); }, ds.data ());
 }
 
 TEST (NnLoss, RejectsMismatchedSizes)
 {
   const RowMatrix s = RowMatrix::Constant (3, 4, 0.25);
   const Matrix points_y = Matrix::Zero (4, 3);
-  EXPECT_TRUE (std::isnan (nnLoss (s, points_y, {0, 1})));        // one map entry short
-  EXPECT_TRUE (std::isnan (nnLoss (s, points_y, {0, 1, 4})));     // index outside Y
+  EXPECT_TRUE (std::isnan (nnLoss (s, points_y, {0, 1})));     // one map entry short
+  EXPECT_TRUE (std::isnan (nnLoss (s, points_y, {0, 1, 4})));  // index outside Y
   EXPECT_TRUE (std::isnan (nnLoss (s, Matrix (Matrix::Zero (5, 3)), {0, 1, 2})));
 }
 
@@ -97,7 +98,8 @@ TEST (CommSupLoss, GradientMatchesFiniteDifferences)
   const std::vector<int> sym_x{3, 4, 5, 0, 1, 1}, sym_y{1, 0, 3, 2, 4};
   RowMatrix ds = RowMatrix::Zero (6, 5);
   commSupLoss (s, sym_x, sym_y, &ds, 1.3, 2);
-  expectGradientMatches (s.data (), s.size (), [&] { return 1.3 * commSupLoss (s, sym_x, sym_y); }, ds.data ());
+  expectGradientMatches (
+      s.data (), s.size (), [&] { return 1.3 * commSupLoss (s, sym_x, sym_y); }, ds.data ());
 }
 
 TEST (CommUnsLoss, AllRowsGiveTheExactLoss)

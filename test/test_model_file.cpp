@@ -24,9 +24,9 @@ namespace fs = std::filesystem;
 namespace {
 
 // Offsets in the file of the small model below (see doc/model_format.md).
-constexpr std::size_t kVersionAt = 8, kHeaderSizeAt = 12, kPointCountAt = 16, kPointWidthsAt = 20,
-                      kGlobalWidthsAt = 32, kHeadWidthsAt = 40, kEmbeddingAt = 48, kModeAt = 52, kRmsAt = 56,
-                      kParameterCountAt = 60, kParametersAt = 68;
+constexpr std::size_t kVersionAt = 8, kHeaderSizeAt = 12, kPointCountAt = 16, kPointWidthsAt = 20, kGlobalWidthsAt = 32,
+                      kHeadWidthsAt = 40, kEmbeddingAt = 48, kModeAt = 52, kRmsAt = 56, kParameterCountAt = 60,
+                      kParametersAt = 68;
 
 /** \brief Bitwise CRC-32 (IEEE), written independently of the library's table version. */
 std::uint32_t
@@ -287,9 +287,11 @@ TEST_F (ModelFileTest, EveryFlippedByteIsRejected)
       const std::string error = rejection (bytes);
       if (at < kVersionAt) {
         EXPECT_NE (std::string::npos, error.find ("not a pcl_symmatch model file")) << at << ": " << error;
-      } else if (at < kHeaderSizeAt) {
+      }
+      else if (at < kHeaderSizeAt) {
         EXPECT_NE (std::string::npos, error.find ("version")) << at << ": " << error;
-      } else if (at >= kParametersAt && at < buffers_at_ - 8) {
+      }
+      else if (at >= kParametersAt && at < buffers_at_ - 8) {
         // Value fields fail the checksum; length fields may fail the structure first.
         EXPECT_NE (std::string::npos, error.find ("checksum")) << at << ": " << error;
       }
@@ -350,8 +352,8 @@ TEST_F (ModelFileTest, HugeValidArchitectureIsRejectedBeforeAllocating)
 {
   // Valid widths whose network would need hundreds of gigabytes: the counts give it away.
   std::string bytes = bytes_;
-  for (std::size_t at : {kPointWidthsAt, kPointWidthsAt + 4, kGlobalWidthsAt, kHeadWidthsAt, kHeadWidthsAt + 4,
-                         kEmbeddingAt})
+  for (std::size_t at :
+       {kPointWidthsAt, kPointWidthsAt + 4, kGlobalWidthsAt, kHeadWidthsAt, kHeadWidthsAt + 4, kEmbeddingAt})
     putU32 (bytes, at, 65536);
   fixChecksum (bytes);
   const std::string error = rejection (bytes);

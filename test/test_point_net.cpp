@@ -96,12 +96,13 @@ TEST (PointNet, ParameterGradientsMatchFiniteDifferences)
   MatrixT<double> d_points;
   net.backward (tape, weights, &d_points);
   const std::vector<double> analytic = net.getGradients ();
-  expectGradientMatches (net.getParameters ().data (), net.getParameters ().size (),
-                         [&] { return projectedLoss (net, points, offsets, weights); }, analytic.data ());
+  expectGradientMatches (
+      net.getParameters ().data (), net.getParameters ().size (),
+      [&] { return projectedLoss (net, points, offsets, weights); }, analytic.data ());
 
   MatrixT<double> x = points;
-  expectGradientMatches (x.data (), x.size (), [&] { return projectedLoss (net, x, offsets, weights); },
-                         d_points.data ());
+  expectGradientMatches (
+      x.data (), x.size (), [&] { return projectedLoss (net, x, offsets, weights); }, d_points.data ());
 }
 
 TEST (PointNet, NetworkWithoutGlobalLayers)
@@ -119,8 +120,9 @@ TEST (PointNet, NetworkWithoutGlobalLayers)
   net.zeroGradients ();
   net.backward (tape, weights);
   const std::vector<double> analytic = net.getGradients ();
-  expectGradientMatches (net.getParameters ().data (), net.getParameters ().size (),
-                         [&] { return projectedLoss (net, points, offsets, weights); }, analytic.data ());
+  expectGradientMatches (
+      net.getParameters ().data (), net.getParameters ().size (),
+      [&] { return projectedLoss (net, points, offsets, weights); }, analytic.data ());
 }
 
 TEST (PointNet, InferenceMatchesTrainingWithTheSameStatistics)
@@ -225,10 +227,10 @@ TEST (PointNet, RejectsBadInput)
   nan_cloud (2, 1) = std::numeric_limits<float>::infinity ();
   EXPECT_FALSE (net.embed (nan_cloud, embedding));
   const MatrixT<float> cloud = MatrixT<float>::Random (10, 3);
-  EXPECT_TRUE (net.embed (cloud.topRows (1), embedding));  // a single point is a valid cloud
-  EXPECT_FALSE (net.forward (cloud, {0, 10}, tape));       // the global batch norm needs two clouds
-  EXPECT_FALSE (net.forward (cloud, {0, 5, 5, 10}, tape)); // an empty cloud
-  EXPECT_FALSE (net.forward (cloud, {0, 5, 9}, tape));     // offsets do not cover the points
+  EXPECT_TRUE (net.embed (cloud.topRows (1), embedding));   // a single point is a valid cloud
+  EXPECT_FALSE (net.forward (cloud, {0, 10}, tape));        // the global batch norm needs two clouds
+  EXPECT_FALSE (net.forward (cloud, {0, 5, 5, 10}, tape));  // an empty cloud
+  EXPECT_FALSE (net.forward (cloud, {0, 5, 9}, tape));      // offsets do not cover the points
   EXPECT_FALSE (net.forward (cloud, {0, 7, 5, 10}, tape));
   EXPECT_TRUE (net.forward (cloud, {0, 5, 10}, tape));
 

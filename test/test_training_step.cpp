@@ -70,15 +70,13 @@ checkEndToEndGradient (Objective objective, int comm_rows)
   if (objective != Objective::NN)
     EXPECT_GT (values.regularizer, 0);
   const std::vector<double> analytic = network.getGradients ();
-  expectGradientMatches (network.getParameters ().data (), network.getParameters ().size (), loss,
-                         analytic.data ());
+  expectGradientMatches (network.getParameters ().data (), network.getParameters ().size (), loss, analytic.data ());
 }
 
 // Mean distance, as a fraction of the figure's height, between each point's predicted
 // match and its true match (the identity) under nearest neighbours in embedding space.
 double
-mapError (const Eigen::MatrixXf& phi_x, const Eigen::MatrixXf& phi_y, const Eigen::MatrixXf& points_y,
-          float height)
+mapError (const Eigen::MatrixXf& phi_x, const Eigen::MatrixXf& phi_y, const Eigen::MatrixXf& points_y, float height)
 {
   double total = 0;
   for (Eigen::Index i = 0; i < phi_x.rows (); ++i) {
@@ -91,10 +89,22 @@ mapError (const Eigen::MatrixXf& phi_x, const Eigen::MatrixXf& phi_y, const Eige
 
 }  // namespace
 
-TEST (TrainingStep, NnGradientMatchesFiniteDifferences) { checkEndToEndGradient (Objective::NN, 0); }
-TEST (TrainingStep, NnSymGradientMatchesFiniteDifferences) { checkEndToEndGradient (Objective::NN_NNSYM, 0); }
-TEST (TrainingStep, SupervisedGradientMatchesFiniteDifferences) { checkEndToEndGradient (Objective::SUP, 0); }
-TEST (TrainingStep, UnsupervisedGradientMatchesFiniteDifferences) { checkEndToEndGradient (Objective::UNSUP, 0); }
+TEST (TrainingStep, NnGradientMatchesFiniteDifferences)
+{
+  checkEndToEndGradient (Objective::NN, 0);
+}
+TEST (TrainingStep, NnSymGradientMatchesFiniteDifferences)
+{
+  checkEndToEndGradient (Objective::NN_NNSYM, 0);
+}
+TEST (TrainingStep, SupervisedGradientMatchesFiniteDifferences)
+{
+  checkEndToEndGradient (Objective::SUP, 0);
+}
+TEST (TrainingStep, UnsupervisedGradientMatchesFiniteDifferences)
+{
+  checkEndToEndGradient (Objective::UNSUP, 0);
+}
 TEST (TrainingStep, SampledUnsupervisedGradientMatchesFiniteDifferences)
 {
   checkEndToEndGradient (Objective::UNSUP, 3);

@@ -49,8 +49,8 @@ gemmImpl (Eigen::Index m, Eigen::Index n, Scalar alpha, const GemmOperand<Scalar
 }  // namespace
 
 void
-gemm (Eigen::Index m, Eigen::Index n, float alpha, const GemmOperand<float>& a, const GemmOperand<float>& b,
-      float beta, float* c, Eigen::Index ldc, int threads)
+gemm (Eigen::Index m, Eigen::Index n, float alpha, const GemmOperand<float>& a, const GemmOperand<float>& b, float beta,
+      float* c, Eigen::Index ldc, int threads)
 {
   gemmImpl (m, n, alpha, a, b, beta, c, ldc, threads);
 }

@@ -9,8 +9,8 @@ namespace pcl {
 namespace symmatch {
 
 /** \brief The Adam optimiser over a flat parameter vector, with PyTorch's update rule
-  * (bias corrections applied to the step size and to sqrt(v) before eps is added).
-  */
+ * (bias corrections applied to the step size and to sqrt(v) before eps is added).
+ */
 template <typename Scalar>
 class Adam
 {
@@ -44,19 +44,37 @@ public:
   }
 
   const Options&
-  getOptions () const { return options_; }
+  getOptions () const
+  {
+    return options_;
+  }
   void
-  setLearningRate (double learning_rate) { options_.learning_rate = learning_rate; }
+  setLearningRate (double learning_rate)
+  {
+    options_.learning_rate = learning_rate;
+  }
 
   /** \brief Optimiser state (for checkpoints): steps taken and both moment estimates. */
   std::uint64_t
-  getStep () const { return step_; }
+  getStep () const
+  {
+    return step_;
+  }
   std::vector<Scalar>&
-  getFirstMoment () { return m_; }
+  getFirstMoment ()
+  {
+    return m_;
+  }
   std::vector<Scalar>&
-  getSecondMoment () { return v_; }
+  getSecondMoment ()
+  {
+    return v_;
+  }
   void
-  setStep (std::uint64_t step) { step_ = step; }
+  setStep (std::uint64_t step)
+  {
+    step_ = step;
+  }
 
 private:
   Options options_;

@@ -9,8 +9,8 @@ namespace pcl {
 namespace symmatch {
 
 /** \brief A trained embedding: the network in single precision and the input normalisation
-  * it was trained with. Inference is const and may run from several threads at once.
-  */
+ * it was trained with. Inference is const and may run from several threads at once.
+ */
 class EmbeddingModel
 {
 public:
@@ -23,22 +23,37 @@ public:
   {}
 
   PointNet<float>&
-  getNetwork () { return network_; }
+  getNetwork ()
+  {
+    return network_;
+  }
   const PointNet<float>&
-  getNetwork () const { return network_; }
+  getNetwork () const
+  {
+    return network_;
+  }
 
   const InputNormalization&
-  getNormalization () const { return normalization_; }
+  getNormalization () const
+  {
+    return normalization_;
+  }
   void
-  setNormalization (const InputNormalization& normalization) { normalization_ = normalization; }
+  setNormalization (const InputNormalization& normalization)
+  {
+    normalization_ = normalization;
+  }
 
   /** \brief k, the size of one descriptor. */
   int
-  getEmbeddingSize () const { return network_.getConfig ().embedding_size; }
+  getEmbeddingSize () const
+  {
+    return network_.getConfig ().embedding_size;
+  }
 
   /** \brief Normalises one cloud (n x 3, any position and scale) and embeds it: n x k rows
-    * of unit length. Returns false (PCL_ERROR) on an empty, degenerate or non-finite cloud.
-    */
+   * of unit length. Returns false (PCL_ERROR) on an empty, degenerate or non-finite cloud.
+   */
   bool
   embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding, int threads = 1) const
   {

@@ -11,9 +11,9 @@ namespace pcl {
 namespace symmatch {
 
 /** \brief One operand of gemm: a column-major matrix (rows x cols, leading dimension stride),
-  * used transposed when transposed is set. A row-major matrix is its transpose stored
-  * column-major.
-  */
+ * used transposed when transposed is set. A row-major matrix is its transpose stored
+ * column-major.
+ */
 template <typename Scalar>
 struct GemmOperand
 {
@@ -23,15 +23,15 @@ struct GemmOperand
 };
 
 /** \brief C = alpha op(A) op(B) + beta C, C column-major (m x n, leading dimension ldc).
-  *
-  * The products live in a separate library (pcl_symmatch_kernels) built for the build
-  * machine's CPU: AVX-512 makes Eigen switch to 64-byte aligned allocation, which must not
-  * meet the 16-byte allocation of libpcl and of its users, so that code sees raw pointers
-  * only and keeps its own Eigen to itself.
-  */
+ *
+ * The products live in a separate library (pcl_symmatch_kernels) built for the build
+ * machine's CPU: AVX-512 makes Eigen switch to 64-byte aligned allocation, which must not
+ * meet the 16-byte allocation of libpcl and of its users, so that code sees raw pointers
+ * only and keeps its own Eigen to itself.
+ */
 PCL_SYMMATCH_KERNEL_API void
-gemm (Eigen::Index m, Eigen::Index n, float alpha, const GemmOperand<float>& a, const GemmOperand<float>& b,
-      float beta, float* c, Eigen::Index ldc, int threads);
+gemm (Eigen::Index m, Eigen::Index n, float alpha, const GemmOperand<float>& a, const GemmOperand<float>& b, float beta,
+      float* c, Eigen::Index ldc, int threads);
 PCL_SYMMATCH_KERNEL_API void
 gemm (Eigen::Index m, Eigen::Index n, double alpha, const GemmOperand<double>& a, const GemmOperand<double>& b,
       double beta, double* c, Eigen::Index ldc, int threads);
@@ -52,8 +52,8 @@ gemmOperand (const Eigen::MatrixBase<Derived>& x, bool transpose)
 }  // namespace detail
 
 /** \brief c = alpha a b + beta c for Eigen objects with direct access (matrices, maps, blocks,
-  * transposes of those); c must already have the product's size.
-  */
+ * transposes of those); c must already have the product's size.
+ */
 template <typename DerivedA, typename DerivedB, typename DerivedC>
 void
 multiply (const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b,

@@ -9,8 +9,8 @@ namespace pcl {
 namespace symmatch {
 
 /** \brief How a cloud is brought to the frame the network was trained in; stored with the
-  * model so that descriptors do not depend on where a cloud sits or in which unit it is.
-  */
+ * model so that descriptors do not depend on where a cloud sits or in which unit it is.
+ */
 struct InputNormalization
 {
   enum class Mode : std::uint32_t
@@ -27,8 +27,8 @@ struct InputNormalization
   isValid (std::string& reason) const;
 
   /** \brief The normalised copy of points (n x 3). Returns false for an empty cloud, a
-    * non-finite coordinate, or (CENTROID_RMS) a cloud whose points all coincide.
-    */
+   * non-finite coordinate, or (CENTROID_RMS) a cloud whose points all coincide.
+   */
   bool
   apply (const Eigen::MatrixXf& points, Eigen::MatrixXf& normalized) const;
 

@@ -14,8 +14,8 @@ template <typename Scalar>
 using VectorT = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
 /** \brief A linear layer's weight (out x in, row-major as PyTorch stores it) and bias,
-  * viewed inside a flat parameter vector.
-  */
+ * viewed inside a flat parameter vector.
+ */
 template <typename Scalar>
 struct LinearView
 {
@@ -69,27 +69,27 @@ constexpr double kBatchNormEps = 1e-5;
 constexpr double kBatchNormMomentum = 0.1;
 
 /** \brief z = x W^T, plus b when add_bias. A layer followed by batch norm leaves the bias to
-  * the batch norm functions, which fold it into their per-channel shift (one pass less).
-  */
+ * the batch norm functions, which fold it into their per-channel shift (one pass less).
+ */
 template <typename Scalar>
 void
 linearForward (const MatrixT<Scalar>& x, const LinearView<Scalar>& layer, MatrixT<Scalar>& z, int threads = 1,
                bool add_bias = true);
 
 /** \brief Adds dW += dz^T x and, when bias_gradient, db += column sums of dz; when dx is
-  * given, dx = dz W. Before batch norm the bias gradient is exactly zero (batch norm removes
-  * any constant shift), so hidden layers skip it.
-  */
+ * given, dx = dz W. Before batch norm the bias gradient is exactly zero (batch norm removes
+ * any constant shift), so hidden layers skip it.
+ */
 template <typename Scalar>
 void
 linearBackward (const MatrixT<Scalar>& x, const MatrixT<Scalar>& dz, const LinearView<Scalar>& layer,
                 LinearGrad<Scalar>& grad, MatrixT<Scalar>* dx, int threads = 1, bool bias_gradient = true);
 
 /** \brief Training batch norm over the rows of cache.normalized (z = x W^T, without the
-  * linear bias), then ReLU, in place; cache.mean is the batch mean of z + bias, as PyTorch's
-  * running mean expects. Batch norm and ReLU are fused so that each channel is read and
-  * written once.
-  */
+ * linear bias), then ReLU, in place; cache.mean is the batch mean of z + bias, as PyTorch's
+ * running mean expects. Batch norm and ReLU are fused so that each channel is read and
+ * written once.
+ */
 template <typename Scalar>
 void
 batchNormReluForward (const Eigen::Map<const VectorT<Scalar>>& bias, const BatchNormView<Scalar>& bn,
@@ -99,15 +99,14 @@ batchNormReluForward (const Eigen::Map<const VectorT<Scalar>>& bias, const Batch
 template <typename Scalar>
 void
 batchNormReluInference (MatrixT<Scalar>& z, const Eigen::Map<const VectorT<Scalar>>& bias,
-                        const BatchNormView<Scalar>& bn,
-                        const Eigen::Map<const VectorT<Scalar>>& running_mean,
+                        const BatchNormView<Scalar>& bn, const Eigen::Map<const VectorT<Scalar>>& running_mean,
                         const Eigen::Map<const VectorT<Scalar>>& running_var, int threads);
 
 /** \brief Backward of batchNormReluForward, in the cache's own memory: on entry
-  * cache.activation holds the gradient w.r.t. the activation, on return cache.normalized
-  * holds the gradient w.r.t. z; adds the scale and shift gradients. The backward pass thus
-  * allocates nothing, and the cache is spent.
-  */
+ * cache.activation holds the gradient w.r.t. the activation, on return cache.normalized
+ * holds the gradient w.r.t. z; adds the scale and shift gradients. The backward pass thus
+ * allocates nothing, and the cache is spent.
+ */
 template <typename Scalar>
 void
 batchNormReluBackward (BatchNormCache<Scalar>& cache, const BatchNormView<Scalar>& bn, BatchNormGrad<Scalar>& grad,

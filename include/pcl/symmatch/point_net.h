@@ -14,12 +14,12 @@ namespace pcl {
 namespace symmatch {
 
 /** \brief Architecture of the embedding PointNet; stored with every model.
-  *
-  * Per-point MLP (3 -> point_widths), max-pool over the points of each cloud, global MLP
-  * (-> global_widths), the global vector concatenated to every point's last per-point
-  * feature, per-point head (-> head_widths), a last linear layer to embedding_size and
-  * per-point L2 normalisation. Every hidden layer is linear + batch norm + ReLU.
-  */
+ *
+ * Per-point MLP (3 -> point_widths), max-pool over the points of each cloud, global MLP
+ * (-> global_widths), the global vector concatenated to every point's last per-point
+ * feature, per-point head (-> head_widths), a last linear layer to embedding_size and
+ * per-point L2 normalisation. Every hidden layer is linear + batch norm + ReLU.
+ */
 struct PointNetConfig
 {
   std::vector<int> point_widths{64, 64, 64, 128, 1024};
@@ -28,27 +28,30 @@ struct PointNetConfig
   int embedding_size = 20;
 
   /** \brief True when every width is in [1, 65536] and neither the per-point MLP nor the
-    * head is empty (the global MLP may be); else fills reason with a one-line explanation.
-    */
+   * head is empty (the global MLP may be); else fills reason with a one-line explanation.
+   */
   bool
   isValid (std::string& reason) const;
 
   bool
   operator== (const PointNetConfig& other) const;
   bool
-  operator!= (const PointNetConfig& other) const { return !(*this == other); }
+  operator!= (const PointNetConfig& other) const
+  {
+    return !(*this == other);
+  }
 };
 
 /** \brief The embedding network: one implementation for inference and training.
-  *
-  * Activations are points x channels matrices; a batch of clouds is the row-wise stack of
-  * its clouds, delimited by offsets (B + 1 entries, offsets[0] = 0, offsets[B] = rows).
-  * Parameters and their gradients are flat vectors (for the optimiser and the model
-  * file); the layout is fixed by the config: for every layer in order (per-point, global,
-  * head, output) the weight (out x in, row-major), the bias, and for hidden layers the
-  * batch-norm scale and shift. Batch-norm running means and variances live in a separate
-  * buffer vector, two per hidden layer.
-  */
+ *
+ * Activations are points x channels matrices; a batch of clouds is the row-wise stack of
+ * its clouds, delimited by offsets (B + 1 entries, offsets[0] = 0, offsets[B] = rows).
+ * Parameters and their gradients are flat vectors (for the optimiser and the model
+ * file); the layout is fixed by the config: for every layer in order (per-point, global,
+ * head, output) the weight (out x in, row-major), the bias, and for hidden layers the
+ * batch-norm scale and shift. Batch-norm running means and variances live in a separate
+ * buffer vector, two per hidden layer.
+ */
 template <typename Scalar>
 class PointNet
 {
@@ -72,58 +75,85 @@ public:
   explicit PointNet (const PointNetConfig& config = PointNetConfig ());
 
   const PointNetConfig&
-  getConfig () const { return config_; }
+  getConfig () const
+  {
+    return config_;
+  }
 
   /** \brief PyTorch's default initialisation: weights and biases U(-1/sqrt(fan_in),
-    * 1/sqrt(fan_in)), batch-norm scale 1, shift 0, running mean 0 and variance 1.
-    */
+   * 1/sqrt(fan_in)), batch-norm scale 1, shift 0, running mean 0 and variance 1.
+   */
   void
   initialize (std::uint64_t seed);
 
   std::vector<Scalar>&
-  getParameters () { return parameters_; }
+  getParameters ()
+  {
+    return parameters_;
+  }
   const std::vector<Scalar>&
-  getParameters () const { return parameters_; }
+  getParameters () const
+  {
+    return parameters_;
+  }
   std::vector<Scalar>&
-  getGradients () { return gradients_; }
+  getGradients ()
+  {
+    return gradients_;
+  }
   const std::vector<Scalar>&
-  getGradients () const { return gradients_; }
+  getGradients () const
+  {
+    return gradients_;
+  }
   std::vector<Scalar>&
-  getBuffers () { return buffers_; }
+  getBuffers ()
+  {
+    return buffers_;
+  }
   const std::vector<Scalar>&
-  getBuffers () const { return buffers_; }
+  getBuffers () const
+  {
+    return buffers_;
+  }
 
   void
   zeroGradients ();
 
   /** \brief Threads used by the matrix products and the element-wise passes (>= 1). The
-    * result is bit-identical for a given thread count.
-    */
+   * result is bit-identical for a given thread count.
+   */
   void
-  setNumberOfThreads (int threads) { threads_ = threads < 1 ? 1 : threads; }
+  setNumberOfThreads (int threads)
+  {
+    threads_ = threads < 1 ? 1 : threads;
+  }
   int
-  getNumberOfThreads () const { return threads_; }
+  getNumberOfThreads () const
+  {
+    return threads_;
+  }
 
   /** \brief Inference on one cloud (points x 3) with running batch-norm statistics, on the
-    * given number of threads; keeps no intermediate results. Returns false (PCL_ERROR) on an
-    * empty or non-finite cloud.
-    */
+   * given number of threads; keeps no intermediate results. Returns false (PCL_ERROR) on an
+   * empty or non-finite cloud.
+   */
   bool
   embed (const Matrix& points, Matrix& embedding, int threads = 1) const;
 
   /** \brief Training forward pass over a batch of clouds with batch statistics (over all
-    * points of the batch for per-point layers, over the clouds for global layers); updates
-    * the running statistics (momentum 0.1, unbiased variance, as PyTorch). Needs at least
-    * two clouds when there are global layers. Returns false (PCL_ERROR) on bad input.
-    */
+   * points of the batch for per-point layers, over the clouds for global layers); updates
+   * the running statistics (momentum 0.1, unbiased variance, as PyTorch). Needs at least
+   * two clouds when there are global layers. Returns false (PCL_ERROR) on bad input.
+   */
   bool
   forward (const Matrix& points, const std::vector<int>& offsets, Tape& tape);
 
   /** \brief Backward pass of the last forward: adds the parameter gradients of
-    * d_embedding (points x embedding_size) to getGradients(); when d_points is given it
-    * receives the gradient with respect to the input coordinates. Works in the tape's
-    * memory, so a tape serves one backward pass.
-    */
+   * d_embedding (points x embedding_size) to getGradients(); when d_points is given it
+   * receives the gradient with respect to the input coordinates. Works in the tape's
+   * memory, so a tape serves one backward pass.
+   */
   void
   backward (Tape& tape, const Matrix& d_embedding, Matrix* d_points = nullptr);
 
@@ -132,8 +162,8 @@ public:
   forwardFlops (std::size_t points, std::size_t clouds) const;
 
   /** \brief Floating-point operations of the matrix products of one backward pass without
-    * the input gradient.
-    */
+   * the input gradient.
+   */
   double
   backwardFlops (std::size_t points, std::size_t clouds) const;
 

@@ -9,8 +9,8 @@ namespace pcl {
 namespace symmatch {
 
 /** \brief A small seeded generator (xoshiro256**, seeded by splitmix64) whose streams are
-  * the same on every platform and standard library, unlike std's distributions.
-  */
+ * the same on every platform and standard library, unlike std's distributions.
+ */
 class Random
 {
 public:
@@ -44,10 +44,16 @@ public:
 
   /** \brief Uniform in [0, 1) with 53 random bits. */
   double
-  uniform () { return double (next () >> 11) * 0x1.0p-53; }
+  uniform ()
+  {
+    return double (next () >> 11) * 0x1.0p-53;
+  }
 
   double
-  uniform (double low, double high) { return low + (high - low) * uniform (); }
+  uniform (double low, double high)
+  {
+    return low + (high - low) * uniform ();
+  }
 
   /** \brief Uniform integer in [0, n), n > 0 (rejection sampling, no modulo bias). */
   std::uint64_t
@@ -85,7 +91,10 @@ public:
 
   /** \brief The full generator state, for checkpoints. */
   const std::uint64_t*
-  getState () const { return state_; }
+  getState () const
+  {
+    return state_;
+  }
   void
   setState (const std::uint64_t state[4])
   {
@@ -95,7 +104,10 @@ public:
 
 private:
   static std::uint64_t
-  rotl (std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  rotl (std::uint64_t x, int k)
+  {
+    return (x << k) | (x >> (64 - k));
+  }
 
   std::uint64_t state_[4];
 };

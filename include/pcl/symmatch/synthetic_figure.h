@@ -19,7 +19,8 @@ namespace symmatch {
  *
  * Left is the figure's own left, on the +x side; right is on the -x side.
  */
-enum class FigurePart : std::uint8_t {
+enum class FigurePart : std::uint8_t
+{
   Torso,
   Head,
   LeftUpperArm,
@@ -39,7 +40,7 @@ constexpr std::size_t num_figure_parts = 10;
  * torso and head map to themselves.
  */
 FigurePart
-getMirrorPart(FigurePart part);
+getMirrorPart (FigurePart part);
 
 /** \brief Dimensions of a SyntheticFigure, in the units of the generated points.
  *
@@ -48,7 +49,8 @@ getMirrorPart(FigurePart part);
  * radius around its axis). Heights are measured along +y from the hip joints, which all the
  * joints of the trunk are placed relative to.
  */
-struct FigureProportions {
+struct FigureProportions
+{
   /** \brief Semi-axis of the torso ellipsoid along x (half the torso's width). */
   float torso_half_width = 0.12f;
   /** \brief Semi-axis of the torso ellipsoid along y (half the torso's height). */
@@ -88,11 +90,11 @@ struct FigureProportions {
 
   /** \brief True if every value is finite and strictly positive. */
   bool
-  isValid() const;
+  isValid () const;
 
   /** \brief Standing height in the rest pose, from the soles (y = 0) to the top of the head. */
   float
-  getHeight() const;
+  getHeight () const;
 };
 
 /** \brief Joint angles of a SyntheticFigure, in radians.
@@ -102,7 +104,8 @@ struct FigureProportions {
  * rotation is mirror symmetric. The figure faces +z. A default-constructed pose is the rest
  * pose: an A-pose with straight limbs, the arms slightly away from the torso.
  */
-struct FigurePose {
+struct FigurePose
+{
   /** \brief Raises the arm sideways, away from the body (0 = hanging along the torso). */
   std::array<float, 2> shoulder_abduction{{0.6f, 0.6f}};
   /** \brief Swings the (abducted) arm forward, towards +z; negative swings it back. */
@@ -128,7 +131,7 @@ struct FigurePose {
    * with every point moved to its mirror partner's index.
    */
   FigurePose
-  mirrored() const;
+  mirrored () const;
 
   /** \brief A random pose drawn deterministically from \a seed.
    *
@@ -142,7 +145,7 @@ struct FigurePose {
    * with PCL_ERROR and the rest pose is returned.
    */
   static FigurePose
-  randomPose(std::uint64_t seed, float max_angle = 1.0f);
+  randomPose (std::uint64_t seed, float max_angle = 1.0f);
 };
 
 /** \brief A symmetric articulated human-like figure, sampled as a point cloud, with known
@@ -177,7 +180,8 @@ struct FigurePose {
  * reported with PCL_ERROR and yields an empty figure: isValid() is false, size() is 0 and
  * every point set computed from it is empty.
  */
-class SyntheticFigure {
+class SyntheticFigure
+{
 public:
   using Ptr = std::shared_ptr<SyntheticFigure>;
   using ConstPtr = std::shared_ptr<const SyntheticFigure>;
@@ -187,25 +191,25 @@ public:
    * \param[in] num_points exact number of points, odd or even
    * \param[in] seed seed of the random generator; equal seeds give equal figures
    */
-  SyntheticFigure(const FigureProportions& proportions, std::size_t num_points, std::uint64_t seed);
+  SyntheticFigure (const FigureProportions& proportions, std::size_t num_points, std::uint64_t seed);
 
   /** \brief False if construction was rejected; the figure is then empty. */
   bool
-  isValid() const
+  isValid () const
   {
-    return !symmetry_.empty();
+    return !symmetry_.empty ();
   }
 
   /** \brief Number of points. */
   std::size_t
-  size() const
+  size () const
   {
-    return symmetry_.size();
+    return symmetry_.size ();
   }
 
   /** \brief The dimensions the figure was built with. */
   const FigureProportions&
-  getProportions() const
+  getProportions () const
   {
     return proportions_;
   }
@@ -216,7 +220,7 @@ public:
    * mirror image (x -> -x) of point i.
    */
   const std::vector<int>&
-  getSymmetry() const
+  getSymmetry () const
   {
     return symmetry_;
   }
@@ -225,7 +229,7 @@ public:
    * getMirrorPart(p).
    */
   const std::vector<FigurePart>&
-  getPartLabels() const
+  getPartLabels () const
   {
     return labels_;
   }
@@ -235,14 +239,14 @@ public:
    * midpoint for the torso, the neck for the head, shoulder, elbow, hip and knee for the limbs.
    */
   std::array<Eigen::Isometry3f, num_figure_parts>
-  computePartTransforms(const FigurePose& pose) const;
+  computePartTransforms (const FigurePose& pose) const;
 
   /** \brief The points of the figure in \a pose, row i = point i (size() x 3).
    *
    * Non-finite angles in \a pose give non-finite coordinates.
    */
   Eigen::MatrixX3f
-  computePoints(const FigurePose& pose) const;
+  computePoints (const FigurePose& pose) const;
 
   /** \brief The points of the figure in \a pose as an unorganized cloud, in the same order as
    * computePoints().
@@ -250,7 +254,7 @@ public:
    * \param[out] cloud replaced by the size() points; is_dense is false if any is non-finite
    */
   void
-  computeCloud(const FigurePose& pose, pcl::PointCloud<pcl::PointXYZ>& cloud) const;
+  computeCloud (const FigurePose& pose, pcl::PointCloud<pcl::PointXYZ>& cloud) const;
 
 private:
   FigureProportions proportions_;
@@ -260,5 +264,5 @@ private:
   std::vector<FigurePart> labels_;
 };
 
-} // namespace symmatch
-} // namespace pcl
+}  // namespace symmatch
+}  // namespace pcl

@@ -30,14 +30,14 @@ double
 defaultGamma (Objective objective);
 
 /** \brief One training pair: coordinates as the network sees them (already normalised) and
-  * the ground truth. sym_x / sym_y are needed by SUP and NN_NNSYM only.
-  */
+ * the ground truth. sym_x / sym_y are needed by SUP and NN_NNSYM only.
+ */
 template <typename Scalar>
 struct TrainingPair
 {
-  MatrixT<Scalar> x, y;             //!< n_X x 3, n_Y x 3
-  std::vector<int> map_xy;          //!< for each point of X, its corresponding point of Y
-  std::vector<int> sym_x, sym_y;    //!< for each point, its symmetric point in the same cloud
+  MatrixT<Scalar> x, y;           //!< n_X x 3, n_Y x 3
+  std::vector<int> map_xy;        //!< for each point of X, its corresponding point of Y
+  std::vector<int> sym_x, sym_y;  //!< for each point, its symmetric point in the same cloud
 };
 
 struct LossOptions
@@ -46,8 +46,8 @@ struct LossOptions
   double gamma = 1.0;
   double tau = 0.3;
   /** \brief Rows of A sampled by the unsupervised commutativity estimator; a value <= 0 or at
-    * least the cloud size gives the exact loss.
-    */
+   * least the cloud size gives the exact loss.
+   */
   int comm_rows = 256;
   /** \brief The axis the flipped clouds Xf, Yf are reflected along (0 = x). */
   int flip_axis = 0;
@@ -60,9 +60,9 @@ struct LossValues
 };
 
 /** \brief Forward, losses and backward of one batch of pairs through one network (Siamese:
-  * every cloud of the batch, flipped ones included, goes through a single forward call, so
-  * batch-norm statistics are over the whole batch). The batch loss is the mean over pairs.
-  */
+ * every cloud of the batch, flipped ones included, goes through a single forward call, so
+ * batch-norm statistics are over the whole batch). The batch loss is the mean over pairs.
+ */
 template <typename Scalar>
 class TrainingStep
 {
@@ -70,9 +70,9 @@ public:
   TrainingStep (PointNet<Scalar>& network, const LossOptions& options, std::uint64_t seed = 0);
 
   /** \brief Zeroes and fills network.getGradients() with the gradient of the batch loss.
-    * Returns false (PCL_ERROR) on a malformed batch (empty, non-finite, mismatched sizes,
-    * missing symmetry maps).
-    */
+   * Returns false (PCL_ERROR) on a malformed batch (empty, non-finite, mismatched sizes,
+   * missing symmetry maps).
+   */
   bool
   computeGradients (const std::vector<TrainingPair<Scalar>>& batch, LossValues& values);
 
@@ -81,15 +81,21 @@ public:
   step (const std::vector<TrainingPair<Scalar>>& batch, Adam<Scalar>& optimizer, LossValues& values);
 
   /** \brief Floating-point operations of the matrix products of one step on n_pairs pairs of
-    * n points each (network forward and backward, soft maps and losses).
-    */
+   * n points each (network forward and backward, soft maps and losses).
+   */
   double
   stepFlops (std::size_t n_pairs, std::size_t n) const;
 
   const LossOptions&
-  getOptions () const { return options_; }
+  getOptions () const
+  {
+    return options_;
+  }
   Random&
-  getRandom () { return random_; }
+  getRandom ()
+  {
+    return random_;
+  }
 
 private:
   bool

@@ -62,8 +62,7 @@ batchNormReluForward (const Eigen::Map<const VectorT<Scalar>>& bias, const Batch
 template <typename Scalar>
 void
 batchNormReluInference (MatrixT<Scalar>& z, const Eigen::Map<const VectorT<Scalar>>& bias,
-                        const BatchNormView<Scalar>& bn,
-                        const Eigen::Map<const VectorT<Scalar>>& running_mean,
+                        const BatchNormView<Scalar>& bn, const Eigen::Map<const VectorT<Scalar>>& running_mean,
                         const Eigen::Map<const VectorT<Scalar>>& running_var, int threads)
 {
   const Eigen::Index channels = z.cols ();

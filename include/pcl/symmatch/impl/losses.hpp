@@ -110,8 +110,8 @@ commUnsLoss (const RowMatrixT<Scalar>& s_xfx_rows, const std::vector<int>& rows,
              const RowMatrixT<Scalar>& s_yyf, CommUnsGrad<Scalar>* grad, Scalar weight, int threads)
 {
   const Eigen::Index nx = s_xy.rows (), ny = s_xy.cols (), r = Eigen::Index (rows.size ());
-  if (r == 0 || s_xfx_rows.rows () != r || s_xfx_rows.cols () != nx || s_yyf.rows () != ny ||
-      s_yyf.cols () != ny || !detail::indicesInRange (rows, r, nx)) {
+  if (r == 0 || s_xfx_rows.rows () != r || s_xfx_rows.cols () != nx || s_yyf.rows () != ny || s_yyf.cols () != ny ||
+      !detail::indicesInRange (rows, r, nx)) {
     PCL_ERROR ("[pcl::symmatch::commUnsLoss] soft maps and sampled rows disagree in size\n");
     return std::numeric_limits<Scalar>::quiet_NaN ();
   }

@@ -1,7 +1,7 @@
 #pragma once
 
-#include <pcl/symmatch/point_net.h>
 #include <pcl/symmatch/impl/layers.hpp>
+#include <pcl/symmatch/point_net.h>
 #include <pcl/symmatch/random.h>
 
 #include <pcl/console/print.h>
@@ -140,8 +140,7 @@ PointNet<Scalar>::runningStats (const LayerSlots& s)
 
 template <typename Scalar>
 bool
-PointNet<Scalar>::checkInput (const Matrix& points, const std::vector<int>& offsets,
-                              bool needs_batch_stats) const
+PointNet<Scalar>::checkInput (const Matrix& points, const std::vector<int>& offsets, bool needs_batch_stats) const
 {
   if (points.cols () != 3) {
     PCL_ERROR ("[pcl::symmatch::PointNet] points must have 3 columns (x, y, z), got %d\n", int (points.cols ()));

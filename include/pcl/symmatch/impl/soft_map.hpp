@@ -8,8 +8,7 @@ namespace symmatch {
 
 template <typename Scalar>
 void
-softMap (const MatrixT<Scalar>& phi_x, const MatrixT<Scalar>& phi_y, Scalar tau, RowMatrixT<Scalar>& s,
-         int threads)
+softMap (const MatrixT<Scalar>& phi_x, const MatrixT<Scalar>& phi_y, Scalar tau, RowMatrixT<Scalar>& s, int threads)
 {
   s.resize (phi_x.rows (), phi_y.rows ());
   multiply (phi_x, phi_y.transpose (), s, Scalar (1) / tau, Scalar (0), threads);
@@ -24,9 +23,8 @@ softMap (const MatrixT<Scalar>& phi_x, const MatrixT<Scalar>& phi_y, Scalar tau,
 
 template <typename Scalar>
 void
-softMapBackward (const MatrixT<Scalar>& phi_x, const MatrixT<Scalar>& phi_y, const RowMatrixT<Scalar>& s,
-                 Scalar tau, RowMatrixT<Scalar>& ds, MatrixT<Scalar>& d_phi_x, MatrixT<Scalar>& d_phi_y,
-                 int threads)
+softMapBackward (const MatrixT<Scalar>& phi_x, const MatrixT<Scalar>& phi_y, const RowMatrixT<Scalar>& s, Scalar tau,
+                 RowMatrixT<Scalar>& ds, MatrixT<Scalar>& d_phi_x, MatrixT<Scalar>& d_phi_y, int threads)
 {
   const Eigen::Index rows = s.rows ();
   // Softmax Jacobian per row: dlogit = S * (dS - <dS, S>), then the 1/tau of the logits.

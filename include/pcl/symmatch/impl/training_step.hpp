@@ -1,9 +1,9 @@
 #pragma once
 
-#include <pcl/symmatch/training_step.h>
 #include <pcl/symmatch/impl/losses.hpp>
 #include <pcl/symmatch/impl/point_net.hpp>
 #include <pcl/symmatch/impl/soft_map.hpp>
+#include <pcl/symmatch/training_step.h>
 
 #include <pcl/console/print.h>
 
@@ -37,8 +37,8 @@ TrainingStep<Scalar>::checkBatch (const std::vector<TrainingPair<Scalar>>& batch
     PCL_ERROR ("[pcl::symmatch::TrainingStep] the batch has no pair\n");
     return false;
   }
-  if (!(options_.tau > 0) || !std::isfinite (options_.tau) || !std::isfinite (options_.gamma) ||
-      options_.gamma < 0 || options_.flip_axis < 0 || options_.flip_axis > 2) {
+  if (!(options_.tau > 0) || !std::isfinite (options_.tau) || !std::isfinite (options_.gamma) || options_.gamma < 0 ||
+      options_.flip_axis < 0 || options_.flip_axis > 2) {
     PCL_ERROR ("[pcl::symmatch::TrainingStep] tau must be positive, gamma non-negative and the flip axis 0, 1 or 2\n");
     return false;
   }
@@ -101,8 +101,7 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
   Matrix& d_embedding = d_embedding_;
   d_embedding.setZero (embedding.rows (), embedding.cols ());
   values = LossValues ();
-  RowMatrix &s_xy = s_xy_, &ds_xy = ds_xy_, &s_aux = s_aux_, &ds_aux = ds_aux_, &s_rows = s_rows_,
-            &ds_rows = ds_rows_;
+  RowMatrix &s_xy = s_xy_, &ds_xy = ds_xy_, &s_aux = s_aux_, &ds_aux = ds_aux_, &s_rows = s_rows_, &ds_rows = ds_rows_;
   for (std::size_t p = 0; p < batch.size (); ++p) {
     const TrainingPair<Scalar>& pair = batch[p];
     const int* o = &offsets[p * per_pair];
@@ -178,8 +177,7 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
 
 template <typename Scalar>
 bool
-TrainingStep<Scalar>::step (const std::vector<TrainingPair<Scalar>>& batch, Adam<Scalar>& optimizer,
-                            LossValues& values)
+TrainingStep<Scalar>::step (const std::vector<TrainingPair<Scalar>>& batch, Adam<Scalar>& optimizer, LossValues& values)
 {
   if (!computeGradients (batch, values))
     return false;
