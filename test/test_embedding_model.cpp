@@ -12,11 +12,7 @@ namespace {
 EmbeddingModel
 smallModel ()
 {
-  PointNetConfig config;
-  config.point_widths = {16, 32};
-  config.global_widths = {16};
-  config.head_widths = {32};
-  config.embedding_size = 8;
+  const PointNetConfig config{{16, 32}, {16}, {32}, 8};
   EmbeddingModel model (config);
   model.getNetwork ().initialize (1);
   return model;

@@ -136,11 +136,7 @@ protected:
     dir_ = pattern;
     path_ = dir_ + "/model.bin";
 
-    PointNetConfig config;
-    config.point_widths = {8, 16};
-    config.global_widths = {8};
-    config.head_widths = {16, 8};
-    config.embedding_size = 4;
+    const PointNetConfig config{{8, 16}, {8}, {16, 8}, 4};
     InputNormalization normalization;
     normalization.target_rms = 0.75f;
     model_ = std::make_shared<EmbeddingModel> (config, normalization);

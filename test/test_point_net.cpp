@@ -15,11 +15,7 @@ namespace {
 PointNetConfig
 smallConfig ()
 {
-  PointNetConfig config;
-  config.point_widths = {6, 8};
-  config.global_widths = {5};
-  config.head_widths = {7, 6};
-  config.embedding_size = 4;
+  const PointNetConfig config{{6, 8}, {5}, {7, 6}, 4};
   return config;
 }
 

@@ -17,11 +17,7 @@ namespace {
 PointNetConfig
 tinyConfig ()
 {
-  PointNetConfig config;
-  config.point_widths = {5, 6};
-  config.global_widths = {4};
-  config.head_widths = {6};
-  config.embedding_size = 3;
+  const PointNetConfig config{{5, 6}, {4}, {6}, 3};
   return config;
 }
 
@@ -185,10 +181,7 @@ TEST (Adam, FollowsPyTorchsUpdate)
 TEST (TrainingStep, TrainingIsBitIdenticalForASeedAndThreadCount)
 {
   const auto train = [] {
-    PointNetConfig config;
-    config.point_widths = {32, 64};
-    config.global_widths = {32};
-    config.head_widths = {64};
+    const PointNetConfig config{{32, 64}, {32}, {64}};
     PointNet<float> network (config);
     network.initialize (6);
     network.setNumberOfThreads (2);
@@ -237,10 +230,7 @@ TEST (TrainingStep, ShortTrainingOnSyntheticFiguresLearnsTheMap)
   for (int i = 0; i < n; ++i)
     identity[i] = i;
 
-  PointNetConfig config;
-  config.point_widths = {64, 64, 128};
-  config.global_widths = {128};
-  config.head_widths = {128, 64};
+  const PointNetConfig config{{64, 64, 128}, {128}, {128, 64}};
   PointNet<float> network (config);
   network.initialize (12);
   network.setNumberOfThreads (2);
