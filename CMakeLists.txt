@@ -59,6 +59,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_symmatchConfigV
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_symmatchConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/pcl_symmatchConfigVersion.cmake DESTINATION ${SYMMATCH_CMAKE_DIR})
 
+add_subdirectory(apps)
+
 if(SYMMATCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
