@@ -9,11 +9,15 @@
 #include <pcl/console/print.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 using namespace pcl::console;
 using namespace pcl::symmatch;
@@ -77,6 +81,13 @@ parseOptions (int argc, char** argv, Options& options, std::string& output)
     return false;
   }
   output = positional[0];
+  // Refuse an output that cannot be written before training, not after it.
+  const std::string directory =
+      output.find ('/') == std::string::npos ? "." : output.substr (0, output.rfind ('/') + 1);
+  if (::access (directory.c_str (), W_OK) != 0) {
+    print_error ("cannot write to %s: %s\n", directory.c_str (), std::strerror (errno));
+    return false;
+  }
   parse_argument (argc, argv, "-points", options.points);
   parse_argument (argc, argv, "-pool", options.pool);
   parse_argument (argc, argv, "-iterations", options.iterations);

@@ -17,3 +17,17 @@ add_test(NAME downstream_find_package
 # ctest doesn't build: report "Not Run" instead of an install error when the library is missing.
 set_tests_properties(downstream_find_package PROPERTIES
   REQUIRED_FILES $<TARGET_FILE:pcl_symmatch> TIMEOUT 600)
+
+# Command-line programs: bad input gives one line of error and a non-zero exit.
+function(symmatch_expect_failure name expected)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh "${expected}" ${ARGN})
+endfunction()
+symmatch_expect_failure(train_synthetic_unknown_flag "unknown option"
+  $<TARGET_FILE:pcl_symmatch_train_synthetic> -bogus 1 out.model)
+symmatch_expect_failure(train_synthetic_bad_value "bad option value"
+  $<TARGET_FILE:pcl_symmatch_train_synthetic> -points 3 out.model)
+symmatch_expect_failure(train_synthetic_no_output "expected one output model path"
+  $<TARGET_FILE:pcl_symmatch_train_synthetic>)
+symmatch_expect_failure(train_synthetic_unwritable "No such file"
+  $<TARGET_FILE:pcl_symmatch_train_synthetic> -iterations 1 -pairs 2 -points 64 -pool 200
+  ${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/out.model)
