@@ -1,5 +1,6 @@
 // Trains an embedding model on synthetic articulated figures (SyntheticFigure) in random
 // poses: the model installed by default until one trained on real shapes replaces it.
+#include <pcl/symmatch/command_line.h>
 #include <pcl/symmatch/embedding_model.h>
 #include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/synthetic_figure.h>
@@ -8,7 +9,6 @@
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -58,23 +58,14 @@ printUsage (const char* program)
 bool
 parseOptions (int argc, char** argv, Options& options, std::string& output)
 {
-  const std::vector<std::string> known{"-points", "-pool",      "-iterations", "-pairs", "-objective",
-                                       "-lr",     "-max_angle", "-threads",    "-seed"};
   std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.size () > 1 && arg[0] == '-') {
-      if (std::find (known.begin (), known.end (), arg) == known.end ()) {
-        print_error ("unknown option %s (-h lists the options)\n", arg.c_str ());
-        return false;
-      }
-      if (++i == argc) {
-        print_error ("option %s needs a value\n", arg.c_str ());
-        return false;
-      }
-      continue;
-    }
-    positional.push_back (arg);
+  std::string error;
+  if (!checkCommandLine (
+          argc, argv,
+          {"-points", "-pool", "-iterations", "-pairs", "-objective", "-lr", "-max_angle", "-threads", "-seed"},
+          {"-h", "--help"}, positional, error)) {
+    print_error ("%s\n", error.c_str ());
+    return false;
   }
   if (positional.size () != 1) {
     print_error ("expected one output model path, got %zu arguments (-h for help)\n", positional.size ());

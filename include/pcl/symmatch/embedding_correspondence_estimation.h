@@ -1,0 +1,124 @@
+#pragma once
+
+#include <pcl/symmatch/embedding_model.h>
+#include <pcl/symmatch/point_types.h>
+
+#include <pcl/correspondence.h>
+#include <pcl/point_cloud.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief Correspondences between two clouds from the learned embedding: each source point
+ * is matched to its nearest target point in descriptor space (PCL's KdTree, through
+ * pcl::registration::CorrespondenceEstimation), optionally only mutual matches and only
+ * matches closer than a maximum descriptor distance.
+ *
+ * Correspondence::index_query is a source index, index_match a target index, distance the
+ * squared Euclidean descriptor distance (PCL's convention). Source points with a
+ * non-finite coordinate get no correspondence.
+ */
+template <typename PointT, typename DescriptorT = pcl::SymmatchSignature20>
+class EmbeddingCorrespondenceEstimation
+{
+public:
+  using Ptr = std::shared_ptr<EmbeddingCorrespondenceEstimation<PointT, DescriptorT>>;
+  using ConstPtr = std::shared_ptr<const EmbeddingCorrespondenceEstimation<PointT, DescriptorT>>;
+  using PointCloud = pcl::PointCloud<PointT>;
+  using Descriptors = pcl::PointCloud<DescriptorT>;
+
+  /** \brief Returns false (PCL_ERROR) when the model's embedding size is not the descriptor's. */
+  bool
+  setModel (const EmbeddingModel::ConstPtr& model);
+  /** \brief Loads a model file; false (PCL_ERROR with the reason) when it cannot be used. */
+  bool
+  loadModel (const std::string& path);
+  EmbeddingModel::ConstPtr
+  getModel () const
+  {
+    return model_;
+  }
+
+  void
+  setInputSource (const typename PointCloud::ConstPtr& cloud)
+  {
+    source_ = cloud;
+  }
+  void
+  setInputTarget (const typename PointCloud::ConstPtr& cloud)
+  {
+    target_ = cloud;
+  }
+
+  /** \brief Keep only matches that are each other's nearest neighbour (default false). */
+  void
+  setReciprocal (bool reciprocal)
+  {
+    reciprocal_ = reciprocal;
+  }
+  bool
+  getReciprocal () const
+  {
+    return reciprocal_;
+  }
+
+  /** \brief Largest Euclidean distance between matched descriptors (default: no limit). */
+  void
+  setMaxDescriptorDistance (float distance)
+  {
+    max_distance_ = distance;
+  }
+  float
+  getMaxDescriptorDistance () const
+  {
+    return max_distance_;
+  }
+
+  /** \brief Threads of the embedding (0: all cores). */
+  void
+  setNumberOfThreads (unsigned int threads)
+  {
+    threads_ = threads;
+  }
+
+  /** \brief Embeds both clouds and matches them. Returns false (PCL_ERROR) without a model,
+   * without both clouds, or when a cloud has no finite point.
+   */
+  bool
+  compute (pcl::Correspondences& correspondences);
+
+  /** \brief The descriptors of the last compute (NaN rows for non-finite points). */
+  const Descriptors&
+  getSourceDescriptors () const
+  {
+    return source_descriptors_;
+  }
+  const Descriptors&
+  getTargetDescriptors () const
+  {
+    return target_descriptors_;
+  }
+
+private:
+  EmbeddingModel::ConstPtr model_;
+  typename PointCloud::ConstPtr source_, target_;
+  bool reciprocal_ = false;
+  float max_distance_ = std::numeric_limits<float>::max ();
+  unsigned int threads_ = 0;
+  Descriptors source_descriptors_, target_descriptors_;
+};
+
+/** \brief For each point, the index it is matched to, or -1 (a map of a cloud's size). */
+std::vector<int>
+toIndexMap (const pcl::Correspondences& correspondences, std::size_t size);
+
+}  // namespace symmatch
+}  // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl/symmatch/impl/embedding_correspondence_estimation.hpp>
+#endif

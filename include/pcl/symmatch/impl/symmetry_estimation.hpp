@@ -1,0 +1,51 @@
+#pragma once
+
+#include <pcl/symmatch/impl/embedding_correspondence_estimation.hpp>
+#include <pcl/symmatch/symmetry_estimation.h>
+
+#include <pcl/common/centroid.h>
+#include <pcl/console/print.h>
+
+namespace pcl {
+namespace symmatch {
+
+template <typename PointT, typename DescriptorT>
+bool
+SymmetryEstimation<PointT, DescriptorT>::setAxis (int axis)
+{
+  if (axis < 0 || axis > 2) {
+    PCL_ERROR ("[pcl::symmatch::SymmetryEstimation] the axis must be 0 (x), 1 (y) or 2 (z), not %d\n", axis);
+    return false;
+  }
+  axis_ = axis;
+  return true;
+}
+
+template <typename PointT, typename DescriptorT>
+bool
+SymmetryEstimation<PointT, DescriptorT>::compute (pcl::Correspondences& correspondences, std::vector<int>& self_map)
+{
+  correspondences.clear ();
+  self_map.clear ();
+  if (!cloud_) {
+    PCL_ERROR ("[pcl::symmatch::SymmetryEstimation] no input cloud\n");
+    return false;
+  }
+  Eigen::Vector4f centroid;
+  if (pcl::compute3DCentroid (*cloud_, centroid) == 0) {
+    PCL_ERROR ("[pcl::symmatch::SymmetryEstimation] the cloud has no finite point\n");
+    return false;
+  }
+  const auto reflected = std::make_shared<PointCloud> (*cloud_);
+  for (auto& point : reflected->points)
+    point.data[axis_] = 2.0f * centroid[axis_] - point.data[axis_];
+  matcher_.setInputSource (cloud_);
+  matcher_.setInputTarget (reflected);
+  if (!matcher_.compute (correspondences))
+    return false;
+  self_map = toIndexMap (correspondences, cloud_->size ());
+  return true;
+}
+
+}  // namespace symmatch
+}  // namespace pcl

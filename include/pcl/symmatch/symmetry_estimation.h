@@ -1,0 +1,74 @@
+#pragma once
+
+#include <pcl/symmatch/embedding_correspondence_estimation.h>
+
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief A cloud's left/right self-map from the learned embedding: the cloud is reflected
+ * along an axis through its centroid (x by default, the axis the models are trained with),
+ * both are embedded, and each point is matched to its nearest neighbour among the reflected
+ * cloud's descriptors. The reflection keeps the point order, so the match is an index of the
+ * cloud itself: the index of the point symmetric to it.
+ */
+template <typename PointT, typename DescriptorT = pcl::SymmatchSignature20>
+class SymmetryEstimation
+{
+public:
+  using Ptr = std::shared_ptr<SymmetryEstimation<PointT, DescriptorT>>;
+  using ConstPtr = std::shared_ptr<const SymmetryEstimation<PointT, DescriptorT>>;
+  using PointCloud = pcl::PointCloud<PointT>;
+
+  bool
+  setModel (const EmbeddingModel::ConstPtr& model)
+  {
+    return matcher_.setModel (model);
+  }
+  bool
+  loadModel (const std::string& path)
+  {
+    return matcher_.loadModel (path);
+  }
+
+  void
+  setInputCloud (const typename PointCloud::ConstPtr& cloud)
+  {
+    cloud_ = cloud;
+  }
+
+  /** \brief The reflection axis: 0 = x (default), 1 = y, 2 = z. Returns false for another value. */
+  bool
+  setAxis (int axis);
+  int
+  getAxis () const
+  {
+    return axis_;
+  }
+
+  void
+  setNumberOfThreads (unsigned int threads)
+  {
+    matcher_.setNumberOfThreads (threads);
+  }
+
+  /** \brief Correspondences (index_query: a point, index_match: its symmetric point) and the
+   * same as a map with one entry per point (-1 for non-finite points). Returns false
+   * (PCL_ERROR) without a model or cloud, or when the cloud has no finite point.
+   */
+  bool
+  compute (pcl::Correspondences& correspondences, std::vector<int>& self_map);
+
+private:
+  EmbeddingCorrespondenceEstimation<PointT, DescriptorT> matcher_;
+  typename PointCloud::ConstPtr cloud_;
+  int axis_ = 0;
+};
+
+}  // namespace symmatch
+}  // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl/symmatch/impl/symmetry_estimation.hpp>
+#endif
