@@ -29,6 +29,9 @@ endif()
 # GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics headers.
 target_compile_options(pcl_symmatch_kernels PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 file(GLOB SYMMATCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(pcl_symmatch SHARED ${SYMMATCH_SOURCES})
 add_library(pcl_symmatch::pcl_symmatch ALIAS pcl_symmatch)
@@ -38,18 +41,23 @@ target_include_directories(pcl_symmatch PUBLIC
 # Public: the templates in impl/*.hpp call the kernels directly.
 target_link_libraries(pcl_symmatch PUBLIC pcl_symmatch_kernels ${PCL_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_options(pcl_symmatch PRIVATE -Wall -Wextra)
+# The model the apps use by default (models/README.md says which data trained it).
+set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/synthetic_sup.model)
+set(SYMMATCH_MODEL_DIR ${CMAKE_INSTALL_DATADIR}/pcl_symmatch/models)
+set_source_files_properties(src/default_model.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SYMMATCH_INSTALLED_MODEL=\"${CMAKE_INSTALL_FULL_DATADIR}/pcl_symmatch/models/default.model\";SYMMATCH_SOURCE_MODEL=\"${SYMMATCH_DEFAULT_MODEL}\"")
 target_compile_features(pcl_symmatch PUBLIC cxx_std_17)
 # $ORIGIN: the installed library finds its kernels library beside it, wherever the prefix is.
 set_target_properties(pcl_symmatch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   INSTALL_RPATH "$ORIGIN")
 
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
+
 install(TARGETS pcl_symmatch pcl_symmatch_kernels EXPORT pcl_symmatchTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${SYMMATCH_DEFAULT_MODEL} DESTINATION ${SYMMATCH_MODEL_DIR} RENAME default.model)
 set(SYMMATCH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_symmatch)
 install(EXPORT pcl_symmatchTargets NAMESPACE pcl_symmatch:: DESTINATION ${SYMMATCH_CMAKE_DIR})
 configure_package_config_file(cmake/pcl_symmatchConfig.cmake.in

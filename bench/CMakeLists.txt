@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
-add_executable(bench_core bench_core.cpp)
-target_link_libraries(bench_core PRIVATE pcl_symmatch benchmark::benchmark)
+foreach(name bench_core bench_pcl)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE pcl_symmatch benchmark::benchmark)
+endforeach()

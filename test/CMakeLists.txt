@@ -31,3 +31,10 @@ symmatch_expect_failure(train_synthetic_no_output "expected one output model pat
 symmatch_expect_failure(train_synthetic_unwritable "No such file"
   $<TARGET_FILE:pcl_symmatch_train_synthetic> -iterations 1 -pairs 2 -points 64 -pool 200
   ${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/out.model)
+
+# test_apps runs the programs themselves.
+target_compile_definitions(test_apps PRIVATE
+  MATCH_APP="$<TARGET_FILE:pcl_symmatch_match>"
+  SYMMETRY_APP="$<TARGET_FILE:pcl_symmatch_symmetry>"
+  FIGURE_APP="$<TARGET_FILE:pcl_symmatch_figure>")
+add_dependencies(test_apps pcl_symmatch_match pcl_symmatch_symmetry pcl_symmatch_figure)

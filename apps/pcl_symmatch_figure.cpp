@@ -1,0 +1,88 @@
+// Writes a synthetic articulated figure in a pose: example input whose ground truth is known.
+// Two figures written with the same -seed and -points correspond point for point.
+#include <pcl/symmatch/command_line.h>
+#include <pcl/symmatch/shape_io.h>
+#include <pcl/symmatch/synthetic_figure.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+
+using namespace pcl::console;
+using namespace pcl::symmatch;
+
+namespace {
+
+void
+printUsage (const char* program)
+{
+  print_info ("Usage: %s [options] <output.ply>\n"
+              "Writes a synthetic figure (torso, head, arms, legs; y up, x left/right) as a PLY cloud\n"
+              "coloured by body part. Figures with the same -seed and -points correspond point for point.\n"
+              "  -points N       number of points (default 3000)\n"
+              "  -seed N         the figure's sampling (default 1)\n"
+              "  -pose N         a random pose from this seed; 0 is the rest pose (default 0)\n"
+              "  -max_angle F    largest joint angle change from rest, radians (default 0.9)\n"
+              "  -symmetry FILE  also write the ground-truth symmetry: one line per point, its mirror point\n"
+              "  -h              this help\n",
+              program);
+}
+
+}  // namespace
+
+int
+main (int argc, char** argv)
+{
+  if (find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help")) {
+    printUsage (argv[0]);
+    return 0;
+  }
+  std::vector<std::string> files;
+  std::string error;
+  if (!checkCommandLine (argc, argv, {"-points", "-seed", "-pose", "-max_angle", "-symmetry"}, {}, files, error)) {
+    print_error ("%s\n", error.c_str ());
+    return 1;
+  }
+  if (files.size () != 1) {
+    print_error ("expected one output file, got %zu file arguments (-h for help)\n", files.size ());
+    return 1;
+  }
+  int points = 3000, seed = 1, pose_seed = 0;
+  float max_angle = 0.9f;
+  std::string symmetry_path;
+  parse_argument (argc, argv, "-points", points);
+  parse_argument (argc, argv, "-seed", seed);
+  parse_argument (argc, argv, "-pose", pose_seed);
+  parse_argument (argc, argv, "-max_angle", max_angle);
+  parse_argument (argc, argv, "-symmetry", symmetry_path);
+  if (points < 1 || points > 10000000 || !(max_angle >= 0)) {
+    print_error ("-points must be in [1, 10^7] and -max_angle a non-negative number\n");
+    return 1;
+  }
+  const SyntheticFigure figure{FigureProportions (), std::size_t (points), std::uint64_t (seed)};
+  const FigurePose pose =
+      pose_seed == 0 ? FigurePose () : FigurePose::randomPose (std::uint64_t (pose_seed), max_angle);
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  figure.computeCloud (pose, xyz);
+  // Body parts in distinct colours; left and right of a limb alike, so the picture shows
+  // the symmetry too.
+  static const std::uint8_t palette[][3] = {{200, 200, 200}, {240, 200, 160}, {220, 60, 60},  {240, 150, 40},
+                                            {220, 60, 60},   {240, 150, 40},  {60, 120, 220}, {60, 200, 120},
+                                            {60, 120, 220},  {60, 200, 120}};
+  pcl::PointCloud<pcl::PointXYZRGB> cloud;
+  cloud.resize (xyz.size ());
+  for (std::size_t i = 0; i < xyz.size (); ++i) {
+    cloud[i].getVector3fMap () = xyz[i].getVector3fMap ();
+    const auto* rgb = palette[std::size_t (figure.getPartLabels ()[i])];
+    cloud[i].r = rgb[0];
+    cloud[i].g = rgb[1];
+    cloud[i].b = rgb[2];
+  }
+  if (!saveColoredPly (files[0], cloud, error) ||
+      (!symmetry_path.empty () && !saveIndexMap (symmetry_path, figure.getSymmetry (), error))) {
+    print_error ("%s\n", error.c_str ());
+    return 1;
+  }
+  print_info ("wrote %zu points to %s%s%s\n", cloud.size (), files[0].c_str (),
+              symmetry_path.empty () ? "" : " and the symmetry to ", symmetry_path.c_str ());
+  return 0;
+}

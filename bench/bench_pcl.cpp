@@ -1,0 +1,140 @@
+// The learned descriptor next to PCL's own on one 5000-point cloud, and descriptor matching.
+//
+//   build/bench/bench_pcl --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+#include <pcl/symmatch/embedding_estimation.h>
+#include <pcl/symmatch/point_types.h>
+#include <pcl/symmatch/synthetic_figure.h>
+
+#include <pcl/common/common.h>
+#include <pcl/features/fpfh_omp.h>
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/features/shot_omp.h>
+#include <pcl/registration/correspondence_estimation.h>
+
+#include <benchmark/benchmark.h>
+
+using namespace pcl::symmatch;
+
+namespace {
+
+constexpr int kThreads = 2;
+constexpr int kPoints = 5000;
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr
+figureCloud (std::uint64_t pose)
+{
+  static const SyntheticFigure figure (FigureProportions (), kPoints, 1);
+  const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+  figure.computeCloud (FigurePose::randomPose (pose), *cloud);
+  return cloud;
+}
+
+// PCL's descriptors get the radius the comparison is defined with: 5% of the bounding-box diagonal.
+float
+radius (const pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  pcl::PointXYZ low, high;
+  pcl::getMinMax3D (cloud, low, high);
+  return 0.05f * (high.getVector3fMap () - low.getVector3fMap ()).norm ();
+}
+
+pcl::PointCloud<pcl::Normal>::Ptr
+normals (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud)
+{
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> estimation (kThreads);
+  estimation.setInputCloud (cloud);
+  estimation.setRadiusSearch (radius (*cloud));
+  const auto out = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
+  estimation.compute (*out);
+  return out;
+}
+
+pcl::PointCloud<pcl::SymmatchSignature20>::Ptr
+embed (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, const EmbeddingModel::ConstPtr& model)
+{
+  EmbeddingEstimation<pcl::PointXYZ, pcl::SymmatchSignature20> estimation (kThreads);
+  estimation.setModel (model);
+  estimation.setInputCloud (cloud);
+  const auto out = std::make_shared<pcl::PointCloud<pcl::SymmatchSignature20>> ();
+  estimation.compute (*out);
+  return out;
+}
+
+EmbeddingModel::ConstPtr
+defaultArchitecture ()
+{
+  const auto model = std::make_shared<EmbeddingModel> ();
+  model->getNetwork ().initialize (1);
+  return model;
+}
+
+void
+BM_EmbeddingFeature (benchmark::State& state)
+{
+  const auto cloud = figureCloud (1);
+  const EmbeddingModel::ConstPtr model = defaultArchitecture ();
+  for (auto _ : state)
+    benchmark::DoNotOptimize (embed (cloud, model)->data ());
+}
+
+void
+BM_Normals (benchmark::State& state)
+{
+  const auto cloud = figureCloud (1);
+  for (auto _ : state)
+    benchmark::DoNotOptimize (normals (cloud)->data ());
+}
+
+void
+BM_NormalsAndFPFH (benchmark::State& state)
+{
+  const auto cloud = figureCloud (1);
+  for (auto _ : state) {
+    pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fpfh (kThreads);
+    fpfh.setInputCloud (cloud);
+    fpfh.setInputNormals (normals (cloud));
+    fpfh.setRadiusSearch (radius (*cloud));
+    pcl::PointCloud<pcl::FPFHSignature33> out;
+    fpfh.compute (out);
+    benchmark::DoNotOptimize (out.data ());
+  }
+}
+
+void
+BM_NormalsAndSHOT (benchmark::State& state)
+{
+  const auto cloud = figureCloud (1);
+  for (auto _ : state) {
+    pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> shot (kThreads);
+    shot.setInputCloud (cloud);
+    shot.setInputNormals (normals (cloud));
+    shot.setRadiusSearch (radius (*cloud));
+    pcl::PointCloud<pcl::SHOT352> out;
+    shot.compute (out);
+    benchmark::DoNotOptimize (out.data ());
+  }
+}
+
+void
+BM_DescriptorCorrespondences (benchmark::State& state)
+{
+  const EmbeddingModel::ConstPtr model = defaultArchitecture ();
+  const auto source = embed (figureCloud (1), model), target = embed (figureCloud (2), model);
+  for (auto _ : state) {
+    pcl::registration::CorrespondenceEstimation<pcl::SymmatchSignature20, pcl::SymmatchSignature20> search;
+    search.setInputSource (source);
+    search.setInputTarget (target);
+    pcl::Correspondences correspondences;
+    search.determineCorrespondences (correspondences);
+    benchmark::DoNotOptimize (correspondences.data ());
+  }
+}
+
+}  // namespace
+
+BENCHMARK (BM_EmbeddingFeature)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_Normals)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_NormalsAndFPFH)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_NormalsAndSHOT)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_DescriptorCorrespondences)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK_MAIN ();

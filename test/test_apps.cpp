@@ -1,0 +1,163 @@
+// The command-line programs, run as a user runs them.
+#include <pcl/symmatch/default_model.h>
+#include <pcl/symmatch/model_file.h>
+#include <pcl/symmatch/shape_io.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+using namespace pcl::symmatch;
+
+namespace {
+
+struct RunResult
+{
+  int status;          // exit code, or 128 + signal
+  std::string errors;  // what it printed on stderr
+};
+
+class AppsTest : public ::testing::Test
+{
+protected:
+  void
+  SetUp () override
+  {
+    char pattern[] = "/tmp/symmatch_apps_XXXXXX";
+    ASSERT_NE (::mkdtemp (pattern), nullptr);
+    dir_ = pattern;
+    ASSERT_EQ (run (FIGURE_APP, "-points 800 -pose 3 -symmetry " + path ("a.sym") + " " + path ("a.ply")).status, 0);
+    ASSERT_EQ (run (FIGURE_APP, "-points 800 -pose 4 " + path ("b.ply")).status, 0);
+  }
+
+  void
+  TearDown () override
+  {
+    std::system (("rm -rf " + dir_).c_str ());
+  }
+
+  std::string
+  path (const std::string& name) const
+  {
+    return dir_ + "/" + name;
+  }
+
+  RunResult
+  run (const std::string& program, const std::string& args) const
+  {
+    const std::string errors = path ("stderr.txt");
+    const int raw = std::system ((program + " " + args + " > /dev/null 2> " + errors).c_str ());
+    std::ifstream in (errors);
+    std::stringstream text;
+    text << in.rdbuf ();
+    const int status = WIFEXITED (raw) ? WEXITSTATUS (raw) : 128 + WTERMSIG (raw);
+    return {status, text.str ()};
+  }
+
+  // A failure is a non-zero exit with one line of error output that says why.
+  void
+  expectFailure (const std::string& program, const std::string& args, const std::string& reason) const
+  {
+    const RunResult result = run (program, args);
+    EXPECT_NE (result.status, 0) << args;
+    EXPECT_LT (result.status, 128) << "killed by a signal: " << args;
+    EXPECT_EQ (std::count (result.errors.begin (), result.errors.end (), '\n'), 1) << result.errors;
+    EXPECT_NE (result.errors.find (reason), std::string::npos) << result.errors;
+  }
+
+  std::string dir_;
+};
+
+std::vector<int>
+readMap (const std::string& path)
+{
+  std::vector<int> map;
+  std::string error;
+  EXPECT_TRUE (loadIndexMap (path, map, error)) << error;
+  return map;
+}
+
+}  // namespace
+
+TEST_F (AppsTest, MatchWritesMapAndPicture)
+{
+  ASSERT_FALSE (getDefaultModelPath ().empty ());
+  const RunResult result = run (MATCH_APP, "-map " + path ("ab.map") + " -colored " + path ("ab.ply") + " " +
+                                               path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  const std::vector<int> map = readMap (path ("ab.map"));
+  ASSERT_EQ (map.size (), 800u);
+  pcl::PointCloud<pcl::PointXYZ> target, picture;
+  std::string error;
+  ASSERT_TRUE (loadShape (path ("b.ply"), target, error));
+  ASSERT_TRUE (loadShape (path ("ab.ply"), picture, error));
+  EXPECT_EQ (picture.size (), 1600u);
+  // The default model knows these figures: matches land near the true point (the identity).
+  double total = 0;
+  for (int i = 0; i < 800; ++i) {
+    ASSERT_GE (map[i], 0);
+    total += (target[map[i]].getVector3fMap () - target[i].getVector3fMap ()).norm ();
+  }
+  EXPECT_LT (total / 800, 0.1) << "mean distance to the true match, in figure heights";
+}
+
+TEST_F (AppsTest, SymmetryWritesMapAndPicture)
+{
+  const RunResult result =
+      run (SYMMETRY_APP, "-map " + path ("a.map") + " -colored " + path ("a_sym.ply") + " " + path ("a.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  const std::vector<int> map = readMap (path ("a.map")), truth = readMap (path ("a.sym"));
+  ASSERT_EQ (map.size (), 800u);
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string error;
+  ASSERT_TRUE (loadShape (path ("a.ply"), cloud, error));
+  double total = 0;
+  for (int i = 0; i < 800; ++i)
+    total += (cloud[map[i]].getVector3fMap () - cloud[truth[i]].getVector3fMap ()).norm ();
+  EXPECT_LT (total / 800, 0.1) << "mean distance to the true mirror point, in figure heights";
+  EXPECT_EQ (run (SYMMETRY_APP, "-axis y " + path ("a.ply")).status, 0);
+}
+
+TEST_F (AppsTest, HelpExitsCleanly)
+{
+  for (const char* app : {MATCH_APP, SYMMETRY_APP, FIGURE_APP})
+    EXPECT_EQ (run (app, "-h").status, 0) << app;
+}
+
+TEST_F (AppsTest, BadInputGivesOneLineAndNonZeroExit)
+{
+  const std::string a = path ("a.ply"), b = path ("b.ply");
+  std::ofstream (path ("empty.ply")).close ();
+  std::ofstream (path ("junk.pcd")) << "\x7f\x01binary junk\x02\x03";
+  std::ofstream (path ("cloud.xyz")) << "1 2 3\n";
+  // A model of the wrong kind: 8-dimensional descriptors where the programs use 20.
+  EmbeddingModel small (PointNetConfig{{8}, {}, {8}, 8});
+  std::string error;
+  ASSERT_TRUE (saveModel (small, path ("k8.model"), error)) << error;
+
+  expectFailure (MATCH_APP, a + " " + path ("missing.ply"), "missing.ply");
+  expectFailure (MATCH_APP, a + " " + path ("empty.ply"), "empty.ply");
+  expectFailure (MATCH_APP, path ("junk.pcd") + " " + b, "junk.pcd");
+  expectFailure (MATCH_APP, path ("cloud.xyz") + " " + b, "cloud.xyz");
+  expectFailure (MATCH_APP, a, "expected a source and a target");
+  expectFailure (MATCH_APP, "-bogus 1 " + a + " " + b, "unknown option -bogus");
+  expectFailure (MATCH_APP, a + " " + b + " -map", "needs a value");
+  expectFailure (MATCH_APP, "-model " + a + " " + a + " " + b, "not a pcl_symmatch model file");
+  expectFailure (MATCH_APP, "-model " + path ("k8.model") + " " + a + " " + b, "20-dimensional");
+  expectFailure (MATCH_APP, "-model " + path ("none.model") + " " + a + " " + b, "none.model");
+  expectFailure (MATCH_APP, "-max_distance -2 " + a + " " + b, "-max_distance");
+  expectFailure (MATCH_APP, "-map " + path ("no/dir/map.txt") + " " + a + " " + b, "no/dir");
+
+  expectFailure (SYMMETRY_APP, path ("missing.ply"), "missing.ply");
+  expectFailure (SYMMETRY_APP, path ("empty.ply"), "empty.ply");
+  expectFailure (SYMMETRY_APP, "-axis w " + a, "-axis");
+  expectFailure (SYMMETRY_APP, "-model " + path ("k8.model") + " " + a, "20-dimensional");
+  expectFailure (SYMMETRY_APP, "-frobnicate " + a, "unknown option");
+  expectFailure (SYMMETRY_APP, a + " " + b, "expected one shape");
+
+  expectFailure (FIGURE_APP, "-points 0 " + path ("f.ply"), "-points");
+  expectFailure (FIGURE_APP, "", "expected one output file");
+}
