@@ -44,8 +44,10 @@ target_compile_options(pcl_symmatch PRIVATE -Wall -Wextra)
 # The model the apps use by default (models/README.md says which data trained it).
 set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/synthetic_sup.model)
 set(SYMMATCH_MODEL_DIR ${CMAKE_INSTALL_DATADIR}/pcl_symmatch/models)
+file(RELATIVE_PATH SYMMATCH_MODEL_FROM_LIBDIR ${CMAKE_INSTALL_FULL_LIBDIR}
+  ${CMAKE_INSTALL_FULL_DATADIR}/pcl_symmatch/models/default.model)
 set_source_files_properties(src/default_model.cpp PROPERTIES COMPILE_DEFINITIONS
-  "SYMMATCH_INSTALLED_MODEL=\"${CMAKE_INSTALL_FULL_DATADIR}/pcl_symmatch/models/default.model\";SYMMATCH_SOURCE_MODEL=\"${SYMMATCH_DEFAULT_MODEL}\"")
+  "SYMMATCH_MODEL_FROM_LIBDIR=\"${SYMMATCH_MODEL_FROM_LIBDIR}\";SYMMATCH_SOURCE_MODEL=\"${SYMMATCH_DEFAULT_MODEL}\"")
 target_compile_features(pcl_symmatch PUBLIC cxx_std_17)
 # $ORIGIN: the installed library finds its kernels library beside it, wherever the prefix is.
 set_target_properties(pcl_symmatch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
