@@ -3,9 +3,11 @@
 #include <pcl/symmatch/command_line.h>
 #include <pcl/symmatch/default_model.h>
 #include <pcl/symmatch/embedding_correspondence_estimation.h>
+#include <pcl/symmatch/map_error.h>
 #include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/shape_io.h>
 
+#include <pcl/common/common.h>
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
@@ -25,6 +27,7 @@ printUsage (const char* program)
               "  -map FILE          one line per source point: the 0-based index of its matched target\n"
               "                     point (-1 where there is none)\n"
               "  -colored FILE.ply  source and target side by side, corresponding points in one colour\n"
+              "  -truth FILE        the true map (same format as -map): report the mean error\n"
               "  -reciprocal        keep only mutual nearest neighbours\n"
               "  -max_distance F    largest descriptor distance of a match\n"
               "  -threads N         threads (default: all cores)\n"
@@ -43,8 +46,8 @@ main (int argc, char** argv)
   }
   std::vector<std::string> files;
   std::string error;
-  if (!checkCommandLine (argc, argv, {"-model", "-map", "-colored", "-max_distance", "-threads"}, {"-reciprocal"},
-                         files, error)) {
+  if (!checkCommandLine (argc, argv, {"-model", "-map", "-colored", "-truth", "-max_distance", "-threads"},
+                         {"-reciprocal"}, files, error)) {
     print_error ("%s\n", error.c_str ());
     return 1;
   }
@@ -52,11 +55,12 @@ main (int argc, char** argv)
     print_error ("expected a source and a target shape, got %zu file arguments (-h for help)\n", files.size ());
     return 1;
   }
-  std::string model_path = getDefaultModelPath (), map_path, colored_path;
+  std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path;
   float max_distance = -1;
   int threads = 0;
   parse_argument (argc, argv, "-model", model_path);
   parse_argument (argc, argv, "-map", map_path);
+  parse_argument (argc, argv, "-truth", truth_path);
   parse_argument (argc, argv, "-colored", colored_path);
   parse_argument (argc, argv, "-max_distance", max_distance);
   parse_argument (argc, argv, "-threads", threads);
@@ -113,6 +117,23 @@ main (int argc, char** argv)
   print_info ("embedding and matching: %.0f ms, %zu correspondences\n", timer.toc (), correspondences.size ());
 
   const std::vector<int> map = toIndexMap (correspondences, source->size ());
+  if (!truth_path.empty ()) {
+    std::vector<int> truth;
+    double mean_error;
+    if (!loadIndexMap (truth_path, truth, error)) {
+      print_error ("%s\n", error.c_str ());
+      return 1;
+    }
+    if (!euclideanMapError (*target, map, truth, mean_error, error)) {
+      print_error ("%s: %s\n", truth_path.c_str (), error.c_str ());
+      return 1;
+    }
+    pcl::PointXYZ low, high;
+    pcl::getMinMax3D (*target, low, high);
+    const double diagonal = (high.getVector3fMap () - low.getVector3fMap ()).norm ();
+    print_info ("mean distance to the true match: %g (%.2f%% of the bounding-box diagonal)\n", mean_error,
+                100.0 * mean_error / diagonal);
+  }
   if (!map_path.empty ()) {
     if (!saveIndexMap (map_path, map, error)) {
       print_error ("%s\n", error.c_str ());

@@ -1,10 +1,12 @@
 // Finds a shape's left/right self-map with the learned embedding.
 #include <pcl/symmatch/command_line.h>
 #include <pcl/symmatch/default_model.h>
+#include <pcl/symmatch/map_error.h>
 #include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/shape_io.h>
 #include <pcl/symmatch/symmetry_estimation.h>
 
+#include <pcl/common/common.h>
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
@@ -23,6 +25,7 @@ printUsage (const char* program)
               "  -model FILE        model file (default: %s)\n"
               "  -map FILE          one line per point: the 0-based index of its symmetric point (-1: none)\n"
               "  -colored FILE.ply  the shape with symmetric points in one colour\n"
+              "  -truth FILE        the true self-map (same format as -map): report the mean error\n"
               "  -axis x|y|z        the axis the shape is reflected along (default x)\n"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
@@ -40,7 +43,7 @@ main (int argc, char** argv)
   }
   std::vector<std::string> files;
   std::string error;
-  if (!checkCommandLine (argc, argv, {"-model", "-map", "-colored", "-axis", "-threads"}, {}, files, error)) {
+  if (!checkCommandLine (argc, argv, {"-model", "-map", "-colored", "-truth", "-axis", "-threads"}, {}, files, error)) {
     print_error ("%s\n", error.c_str ());
     return 1;
   }
@@ -48,10 +51,11 @@ main (int argc, char** argv)
     print_error ("expected one shape, got %zu file arguments (-h for help)\n", files.size ());
     return 1;
   }
-  std::string model_path = getDefaultModelPath (), map_path, colored_path, axis_name = "x";
+  std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path, axis_name = "x";
   int threads = 0;
   parse_argument (argc, argv, "-model", model_path);
   parse_argument (argc, argv, "-map", map_path);
+  parse_argument (argc, argv, "-truth", truth_path);
   parse_argument (argc, argv, "-colored", colored_path);
   parse_argument (argc, argv, "-axis", axis_name);
   parse_argument (argc, argv, "-threads", threads);
@@ -104,6 +108,23 @@ main (int argc, char** argv)
   }
   print_info ("embedding and matching: %.0f ms\n", timer.toc ());
 
+  if (!truth_path.empty ()) {
+    std::vector<int> truth;
+    double mean_error;
+    if (!loadIndexMap (truth_path, truth, error)) {
+      print_error ("%s\n", error.c_str ());
+      return 1;
+    }
+    if (!euclideanMapError (*cloud, self_map, truth, mean_error, error)) {
+      print_error ("%s: %s\n", truth_path.c_str (), error.c_str ());
+      return 1;
+    }
+    pcl::PointXYZ low, high;
+    pcl::getMinMax3D (*cloud, low, high);
+    const double diagonal = (high.getVector3fMap () - low.getVector3fMap ()).norm ();
+    print_info ("mean distance to the true mirror point: %g (%.2f%% of the bounding-box diagonal)\n", mean_error,
+                100.0 * mean_error / diagonal);
+  }
   if (!map_path.empty ()) {
     if (!saveIndexMap (map_path, self_map, error)) {
       print_error ("%s\n", error.c_str ());

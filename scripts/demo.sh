@@ -18,12 +18,9 @@ APPS="$BUILD_DIR/apps"
 # Same -seed and -points: point i of one figure is point i of the other (the true map is the identity).
 "$APPS/pcl_symmatch_figure" -pose 11 -symmetry "$OUT/figure_a.symmetry.txt" "$OUT/figure_a.ply"
 "$APPS/pcl_symmatch_figure" -pose 12 "$OUT/figure_b.ply"
-"$APPS/pcl_symmatch_match" -map "$OUT/a_to_b.map.txt" -colored "$OUT/a_to_b.ply" "$OUT/figure_a.ply" "$OUT/figure_b.ply"
-"$APPS/pcl_symmatch_symmetry" -map "$OUT/a_symmetry.map.txt" -colored "$OUT/a_symmetry.ply" "$OUT/figure_a.ply"
-
-# How good the maps are, against the known truth: the fraction of exactly right indices.
-awk '{ if ($1 == NR - 1) right++ } END { printf "match: %.1f%% of the points map to their true point\n", 100 * right / NR }' \
-  "$OUT/a_to_b.map.txt"
-paste "$OUT/a_symmetry.map.txt" "$OUT/figure_a.symmetry.txt" |
-  awk '{ if ($1 == $2) right++ } END { printf "symmetry: %.1f%% of the points map to their true mirror point\n", 100 * right / NR }'
+seq 0 2999 >"$OUT/a_to_b.truth.txt"
+"$APPS/pcl_symmatch_match" -map "$OUT/a_to_b.map.txt" -colored "$OUT/a_to_b.ply" -truth "$OUT/a_to_b.truth.txt" \
+  "$OUT/figure_a.ply" "$OUT/figure_b.ply"
+"$APPS/pcl_symmatch_symmetry" -map "$OUT/a_symmetry.map.txt" -colored "$OUT/a_symmetry.ply" \
+  -truth "$OUT/figure_a.symmetry.txt" "$OUT/figure_a.ply"
 echo "open $OUT/a_to_b.ply and $OUT/a_symmetry.ply in a viewer (e.g. pcl_viewer) to see the maps"

@@ -119,6 +119,7 @@ TEST_F (AppsTest, SymmetryWritesMapAndPicture)
     total += (cloud[map[i]].getVector3fMap () - cloud[truth[i]].getVector3fMap ()).norm ();
   EXPECT_LT (total / 800, 0.1) << "mean distance to the true mirror point, in figure heights";
   EXPECT_EQ (run (SYMMETRY_APP, "-axis y " + path ("a.ply")).status, 0);
+  EXPECT_EQ (run (SYMMETRY_APP, "-truth " + path ("a.sym") + " " + path ("a.ply")).status, 0);
 }
 
 TEST_F (AppsTest, HelpExitsCleanly)
@@ -157,6 +158,9 @@ TEST_F (AppsTest, BadInputGivesOneLineAndNonZeroExit)
   expectFailure (SYMMETRY_APP, "-model " + path ("k8.model") + " " + a, "20-dimensional");
   expectFailure (SYMMETRY_APP, "-frobnicate " + a, "unknown option");
   expectFailure (SYMMETRY_APP, a + " " + b, "expected one shape");
+  std::ofstream (path ("short.txt")) << "0\n1\n";
+  expectFailure (SYMMETRY_APP, "-truth " + path ("short.txt") + " " + a, "2 entries");
+  expectFailure (MATCH_APP, "-truth " + path ("missing.txt") + " " + a + " " + b, "missing.txt");
 
   expectFailure (FIGURE_APP, "-points 0 " + path ("f.ply"), "-points");
   expectFailure (FIGURE_APP, "", "expected one output file");
