@@ -1,11 +1,8 @@
 // Writes a synthetic articulated figure in a pose: example input whose ground truth is known.
 // Two figures written with the same -seed and -points correspond point for point.
-#include <pcl/symmatch/command_line.h>
-#include <pcl/symmatch/shape_io.h>
-#include <pcl/symmatch/synthetic_figure.h>
+#include "program_support.h"
 
-#include <pcl/console/parse.h>
-#include <pcl/console/print.h>
+#include <pcl/symmatch/synthetic_figure.h>
 
 using namespace pcl::console;
 using namespace pcl::symmatch;
@@ -32,20 +29,12 @@ printUsage (const char* program)
 int
 main (int argc, char** argv)
 {
-  if (find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help")) {
-    printUsage (argv[0]);
-    return 0;
-  }
   std::vector<std::string> files;
+  const int status = program::parseArguments (argc, argv, {"-points", "-seed", "-pose", "-max_angle", "-symmetry"}, {},
+                                              1, "one output file", printUsage, files);
+  if (status >= 0)
+    return status;
   std::string error;
-  if (!checkCommandLine (argc, argv, {"-points", "-seed", "-pose", "-max_angle", "-symmetry"}, {}, files, error)) {
-    print_error ("%s\n", error.c_str ());
-    return 1;
-  }
-  if (files.size () != 1) {
-    print_error ("expected one output file, got %zu file arguments (-h for help)\n", files.size ());
-    return 1;
-  }
   int points = 3000, seed = 1, pose_seed = 0;
   float max_angle = 0.9f;
   std::string symmetry_path;
