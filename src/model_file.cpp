@@ -1,3 +1,4 @@
+#include <pcl/symmatch/atomic_file.h>
 #include <pcl/symmatch/model_file.h>
 
 #include <algorithm>
@@ -7,13 +8,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <limits>
 #include <vector>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace pcl {
 namespace symmatch {
@@ -480,57 +477,9 @@ saveModel (const EmbeddingModel& model, const std::string& path, std::string& er
     return false;
   }
   const std::string bytes = serializeModel (model);
-
-  std::string temp = path + ".tmp.XXXXXX";
-  const int fd = mkstemp (temp.data ());
-  if (fd < 0) {
-    error = "cannot create a temporary file next to '" + path + "': " + std::strerror (errno);
-    return false;
-  }
-  // mkstemp creates the file 0600; a model is not secret, and replacing a file should not
-  // change who may read it.
-  struct stat existing;
-  const mode_t mode =
-      (::stat (path.c_str (), &existing) == 0 && S_ISREG (existing.st_mode)) ? existing.st_mode & 07777 : 0644;
-  auto fail = [&] (const std::string& what, int code) {
-    ::unlink (temp.c_str ());
-    error = what + ": " + std::strerror (code);
-    return false;
-  };
-  if (::fchmod (fd, mode) != 0) {
-    const int code = errno;
-    ::close (fd);
-    return fail ("cannot set the mode of '" + temp + "'", code);
-  }
-  std::FILE* file = ::fdopen (fd, "wb");
-  if (!file) {
-    const int code = errno;
-    ::close (fd);
-    return fail ("cannot write '" + temp + "'", code);
-  }
-  bool written = std::fwrite (bytes.data (), 1, bytes.size (), file) == bytes.size () && std::fflush (file) == 0 &&
-                 ::fsync (::fileno (file)) == 0;
-  int code = errno;
-  if (std::fclose (file) != 0 && written) {
-    written = false;
-    code = errno;
-  }
-  if (!written)
-    return fail ("cannot write '" + temp + "'", code);
-  if (std::rename (temp.c_str (), path.c_str ()) != 0) {
-    code = errno;
-    return fail ("cannot replace '" + path + "'", code);
-  }
-
-  // The rename survives a power loss only once the directory is synced. The new file is
-  // complete and in place either way, so a failure here is not an error.
-  const std::filesystem::path directory = std::filesystem::path (path).parent_path ();
-  const int dir_fd = ::open (directory.empty () ? "." : directory.c_str (), O_RDONLY | O_DIRECTORY);
-  if (dir_fd >= 0) {
-    ::fsync (dir_fd);
-    ::close (dir_fd);
-  }
-  return true;
+  return replaceFile (
+      path, [&] (int fd, const std::string& temp, std::string& reason) { return writeAll (fd, bytes, temp, reason); },
+      error);
 }
 
 EmbeddingModel::Ptr
