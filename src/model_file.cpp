@@ -11,7 +11,6 @@
 #include <limits>
 #include <vector>
 
-
 namespace pcl {
 namespace symmatch {
 
