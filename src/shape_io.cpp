@@ -790,10 +790,12 @@ readObj (Reporter& report, std::string_view bytes, Cloud& cloud)
 }
 
 /** \brief OFF: "[ST][C][N]OFF", "nv nf ne" (on the same line or the next), nv vertex
- * lines, nf face lines "k i_1 ... i_k [colour]"; '#' starts a comment.
+ * lines, nf face lines "k i_1 ... i_k [colour]"; '#' starts a comment. Faces are always
+ * checked; with triangles, they are also kept, fan-triangulated, and must then be proper
+ * polygons (at least 3 distinct vertices).
  */
 bool
-readOff (Reporter& report, std::string_view bytes, Cloud& cloud)
+readOffMesh (Reporter& report, std::string_view bytes, Cloud& cloud, std::vector<Eigen::Vector3i>* triangles)
 {
   LineReader lines (bytes);
   Tokens tokens;
@@ -845,7 +847,11 @@ readOff (Reporter& report, std::string_view bytes, Cloud& cloud)
     return report.failAt (at, "truncated or corrupted: the header declares " + std::to_string (vertices) +
                                   " vertices and " + std::to_string (faces) + " faces, more than the " +
                                   std::to_string (available) + " bytes after it can hold");
+  // Eigen::Vector3i holds int indices.
+  if (triangles && vertices > static_cast<std::uint64_t> (std::numeric_limits<int>::max ()))
+    return report.failAt (at, "vertex count " + std::to_string (vertices) + " is too large for a mesh");
   cloud.reserve (vertices);
+  std::vector<int> polygon;
   for (std::uint64_t v = 0; v < vertices; ++v) {
     next = nextTokens (report, lines, tokens, "OFF");
     if (next != Next::kLine)
@@ -868,6 +874,9 @@ readOff (Reporter& report, std::string_view bytes, Cloud& cloud)
     if (corners > tokens.size () - 1)
       return report.failAt (at, "a face of " + std::to_string (corners) + " vertices lists " +
                                     std::to_string (tokens.size () - 1) + " values");
+    if (triangles && corners < 3)
+      return report.failAt (at, "a face of " + std::to_string (corners) + " vertices is not a polygon");
+    polygon.clear ();
     for (std::size_t t = 1; t < tokens.size (); ++t) {
       if (t > corners) {
         if (!checkNumber (report, at, tokens[t]))  // a face colour
@@ -878,12 +887,28 @@ readOff (Reporter& report, std::string_view bytes, Cloud& cloud)
       else if (index >= vertices)
         return report.failAt (at, "vertex index " + std::to_string (index) + " is out of range (" +
                                       std::to_string (vertices) + " vertices)");
+      else if (triangles)
+        polygon.push_back (static_cast<int> (index));  // vertices <= INT_MAX was checked
     }
+    if (!triangles)
+      continue;
+    for (std::size_t a = 0; a < polygon.size (); ++a)
+      for (std::size_t b = a + 1; b < polygon.size (); ++b)
+        if (polygon[a] == polygon[b])
+          return report.failAt (at, "degenerate face: vertex " + std::to_string (polygon[a]) + " appears twice");
+    for (std::size_t corner = 2; corner < polygon.size (); ++corner)
+      triangles->emplace_back (polygon[0], polygon[corner - 1], polygon[corner]);
   }
   next = nextTokens (report, lines, tokens, "OFF");
   if (next == Next::kLine)
     return report.failAt (lines.number (), "data after the declared vertices and faces");
   return next == Next::kEnd;
+}
+
+bool
+readOff (Reporter& report, std::string_view bytes, Cloud& cloud)
+{
+  return readOffMesh (report, bytes, cloud, nullptr);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -921,6 +946,25 @@ readFile (Reporter& report, const std::string& path, std::string& bytes)
   }
   ::close (fd);
   return true;
+}
+
+/** \brief readFile, refusing an empty file: none of the formats read here can be empty. */
+bool
+readNonEmptyFile (Reporter& report, const std::string& path, std::string& bytes)
+{
+  if (!readFile (report, path, bytes))
+    return false;
+  return !bytes.empty () || report.fail ("empty file");
+}
+
+/** \brief The extension of path with its dot, in lower case. */
+std::string
+lowercaseExtension (const std::string& path)
+{
+  std::string extension = std::filesystem::path (path).extension ().string ();
+  std::transform (extension.begin (), extension.end (), extension.begin (),
+                  [] (unsigned char c) { return static_cast<char> (std::tolower (c)); });
+  return extension;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -967,9 +1011,7 @@ bool
 loadShape (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error)
 {
   Reporter report (path, error);
-  std::string extension = std::filesystem::path (path).extension ().string ();
-  std::transform (extension.begin (), extension.end (), extension.begin (),
-                  [] (unsigned char c) { return static_cast<char> (std::tolower (c)); });
+  const std::string extension = lowercaseExtension (path);
   using Reader = bool (*) (Reporter&, std::string_view, Cloud&);
   const Reader read = extension == ".pcd"   ? readPcd
                       : extension == ".ply" ? readPly
@@ -979,16 +1021,38 @@ loadShape (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::
   if (!read)
     return report.fail ("unknown extension " + shown (extension) + " (expected .pcd, .ply, .obj or .off)");
   std::string bytes;
-  if (!readFile (report, path, bytes))
+  if (!readNonEmptyFile (report, path, bytes))
     return false;
-  if (bytes.empty ())
-    return report.fail ("empty file");
   Cloud points;
   if (!read (report, bytes, points))
     return false;
   if (points.empty ())
     return report.fail ("no points");
   cloud = std::move (points);
+  return true;
+}
+
+bool
+loadMesh (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& vertices, std::vector<Eigen::Vector3i>& triangles,
+          std::string& error)
+{
+  Reporter report (path, error);
+  const std::string extension = lowercaseExtension (path);
+  if (extension != ".off")
+    return report.fail ("unknown extension " + shown (extension) + " for a mesh (expected .off)");
+  std::string bytes;
+  if (!readNonEmptyFile (report, path, bytes))
+    return false;
+  Cloud points;
+  std::vector<Eigen::Vector3i> faces;
+  if (!readOffMesh (report, bytes, points, &faces))
+    return false;
+  if (points.empty ())
+    return report.fail ("no points");
+  if (faces.empty ())
+    return report.fail ("no faces");
+  vertices = std::move (points);
+  triangles = std::move (faces);
   return true;
 }
 
@@ -1051,10 +1115,8 @@ loadIndexMap (const std::string& path, std::vector<int>& map, std::string& error
 {
   Reporter report (path, error);
   std::string bytes;
-  if (!readFile (report, path, bytes))
+  if (!readNonEmptyFile (report, path, bytes))
     return false;
-  if (bytes.empty ())
-    return report.fail ("empty file");
   LineReader lines (bytes);
   std::string_view line;
   Tokens tokens;

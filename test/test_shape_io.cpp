@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <csignal>
 #include <cstdint>
@@ -1075,3 +1076,56 @@ TEST (SymmetryColors, TheIdentityLeavesTheSidesDifferent)
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Meshes
+
+TEST_F (ShapeIoTest, OffMeshFacesRoundTripAndPolygonsAreFanTriangulated)
+{
+  const std::string file = path ("mesh.OFF");
+  writeFile (file, "OFF\n5 3 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0 # a comment\n0.5 0.5 1\n"
+                   "3 0 1 4\n4 1 2 3 0 255 0 0\n\n3 3 4 2\n");
+  Cloud vertices;
+  std::vector<Eigen::Vector3i> triangles;
+  std::string error;
+  ASSERT_TRUE (loadMesh (file, vertices, triangles, error)) << error;
+  Cloud expected;
+  for (const auto& [x, y, z] :
+       std::vector<std::array<float, 3>>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5f, 0.5f, 1}})
+    expected.push_back (pcl::PointXYZ (x, y, z));
+  expectSamePoints (expected, vertices);
+  const std::vector<Eigen::Vector3i> expected_triangles = {{0, 1, 4}, {1, 2, 3}, {1, 3, 0}, {3, 4, 2}};
+  EXPECT_EQ (expected_triangles, triangles);
+  // loadShape reads the same vertices.
+  expectSamePoints (expected, load (file));
+}
+
+TEST_F (ShapeIoTest, BadMeshFacesAreRefused)
+{
+  const std::string v3 = "0 0 0\n1 0 0\n0 1 0\n";
+  auto meshRejection = [this] (const std::string& name, const std::string& content) {
+    writeFile (path (name), content);
+    Cloud vertices;
+    vertices.push_back (pcl::PointXYZ (7.0f, 8.0f, 9.0f));
+    std::vector<Eigen::Vector3i> triangles = {{1, 2, 3}};
+    std::string error;
+    EXPECT_FALSE (loadMesh (path (name), vertices, triangles, error)) << content;
+    EXPECT_EQ (std::string::npos, error.find ('\n')) << error;
+    EXPECT_NE (std::string::npos, error.find (path (name))) << error;
+    EXPECT_EQ (1u, vertices.size ());
+    EXPECT_EQ (1u, triangles.size ());
+    return error;
+  };
+  EXPECT_MENTIONS (meshRejection ("a.off", "OFF\n3 1 0\n" + v3 + "3 0 1 3\n"), "out of range");
+  EXPECT_MENTIONS (meshRejection ("a.off", "OFF\n3 1 0\n" + v3 + "3 0 1 -1\n"), "negative");
+  EXPECT_MENTIONS (meshRejection ("a.off", "OFF\n3 1 0\n" + v3 + "2 0 1\n"), "not a polygon");
+  EXPECT_MENTIONS (meshRejection ("a.off", "OFF\n3 1 0\n" + v3 + "3 0 1 1\n"), "appears twice");
+  EXPECT_MENTIONS (meshRejection ("a.off", "OFF\n3 1 0\n" + v3 + "4 0 1 2\n"), "lists 3 values");
+  EXPECT_MENTIONS (meshRejection ("a.off", "OFF\n3 0 0\n" + v3), "no faces");
+  EXPECT_MENTIONS (meshRejection ("a.off", "OFF\n3 2 0\n" + v3 + "3 0 1 2\n"), "truncated");
+  EXPECT_MENTIONS (meshRejection ("a.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"), "non-finite");
+  EXPECT_MENTIONS (meshRejection ("a.ply", kPlyAsciiHeader + "0 0 0\n1 0 0\n"), "expected .off");
+  // loadShape still only checks faces: a 2-vertex face is fine there.
+  writeFile (path ("edge.off"), "OFF\n3 1 0\n" + v3 + "2 0 1\n");
+  EXPECT_EQ (3u, load (path ("edge.off")).size ());
+}

@@ -35,6 +35,18 @@ namespace symmatch {
 bool
 loadShape (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error);
 
+/** \brief Reads a triangle mesh from an OFF file (the extension .off, case-insensitive):
+ * its vertices in file order, as loadShape reads them, and its faces, polygons of k > 3
+ * vertices fan-triangulated into k - 2 triangles (i_1 i_{j-1} i_j), in file order.
+ *
+ * Refuses everything loadShape refuses in an OFF file, and also faces of fewer than 3
+ * vertices, faces that repeat a vertex, and a file without faces. Returns false with error
+ * set to a one-line reason on any failure; vertices and triangles are then left unchanged.
+ */
+bool
+loadMesh (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& vertices, std::vector<Eigen::Vector3i>& triangles,
+          std::string& error);
+
 /** \brief Writes a coloured point cloud as a binary PLY file (pcl::io::savePLYFileBinary's
  * layout: float x y z, uchar red green blue), atomically. The file is read back before it
  * replaces path, so a short write is an error. Refuses an empty cloud and non-finite points
