@@ -38,3 +38,6 @@ target_compile_definitions(test_apps PRIVATE
   SYMMETRY_APP="$<TARGET_FILE:pcl_symmatch_symmetry>"
   FIGURE_APP="$<TARGET_FILE:pcl_symmatch_figure>")
 add_dependencies(test_apps pcl_symmatch_match pcl_symmatch_symmetry pcl_symmatch_figure)
+
+# test_dataset reads the real benchmark data (read-only, never copied) when it is there.
+target_compile_definitions(test_dataset PRIVATE SYMMATCH_TEST_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
