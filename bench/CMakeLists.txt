@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-foreach(name bench_core bench_pcl)
+foreach(name bench_core bench_pcl bench_eval)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_symmatch benchmark::benchmark)
 endforeach()
