@@ -40,21 +40,18 @@ main (int argc, char** argv)
     return status;
   std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path;
   float max_distance = -1;
-  int threads = 0;
   parse_argument (argc, argv, "-model", model_path);
   parse_argument (argc, argv, "-map", map_path);
   parse_argument (argc, argv, "-colored", colored_path);
   parse_argument (argc, argv, "-truth", truth_path);
   parse_argument (argc, argv, "-max_distance", max_distance);
-  parse_argument (argc, argv, "-threads", threads);
   if (find_argument (argc, argv, "-max_distance") >= 0 && !(max_distance >= 0)) {
     print_error ("-max_distance must be a non-negative number\n");
     return 1;
   }
-  if (threads < 0) {
-    print_error ("-threads must be 0 (all cores) or more\n");
+  int threads;
+  if (!program::readThreads (argc, argv, threads))
     return 1;
-  }
   const EmbeddingModel::Ptr model = program::loadDescriptorModel (model_path);
   if (!model)
     return 1;

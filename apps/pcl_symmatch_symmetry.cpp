@@ -35,22 +35,19 @@ main (int argc, char** argv)
   if (status >= 0)
     return status;
   std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path, axis_name = "x";
-  int threads = 0;
   parse_argument (argc, argv, "-model", model_path);
   parse_argument (argc, argv, "-map", map_path);
   parse_argument (argc, argv, "-colored", colored_path);
   parse_argument (argc, argv, "-truth", truth_path);
   parse_argument (argc, argv, "-axis", axis_name);
-  parse_argument (argc, argv, "-threads", threads);
   const std::string axes = "xyz";
   if (axis_name.size () != 1 || axes.find (axis_name[0]) == std::string::npos) {
     print_error ("-axis must be x, y or z, not '%s'\n", axis_name.c_str ());
     return 1;
   }
-  if (threads < 0) {
-    print_error ("-threads must be 0 (all cores) or more\n");
+  int threads;
+  if (!program::readThreads (argc, argv, threads))
     return 1;
-  }
   const EmbeddingModel::Ptr model = program::loadDescriptorModel (model_path);
   if (!model)
     return 1;

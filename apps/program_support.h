@@ -42,6 +42,19 @@ parseArguments (int argc, char** argv, const std::vector<std::string>& options,
   return -1;
 }
 
+/** \brief Reads -threads (0: all cores); false with a one-line error for a negative value. */
+inline bool
+readThreads (int argc, char** argv, int& threads)
+{
+  threads = 0;
+  pcl::console::parse_argument (argc, argv, "-threads", threads);
+  if (threads < 0) {
+    pcl::console::print_error ("-threads must be 0 (all cores) or more\n");
+    return false;
+  }
+  return true;
+}
+
 /** \brief The default model's path for a usage text. */
 inline std::string
 defaultModelText ()

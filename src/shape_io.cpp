@@ -187,18 +187,19 @@ parseFloat (std::string_view token, float& value)
   return status;
 }
 
+/** \brief Reports a token that did not parse; out_of_range says what a too-large value is. */
+bool
+acceptNumber (Reporter& report, std::size_t line, std::string_view token, Number status, const char* out_of_range)
+{
+  if (status == Number::kOk)
+    return true;
+  return report.failAt (line, shown (token) + (status == Number::kNotANumber ? " is not a number" : out_of_range));
+}
+
 bool
 parseCoordinate (Reporter& report, std::size_t line, std::string_view token, float& value)
 {
-  switch (parseFloat (token, value)) {
-  case Number::kOk:
-    return true;
-  case Number::kNotANumber:
-    return report.failAt (line, shown (token) + " is not a number");
-  case Number::kOutOfRange:
-    break;
-  }
-  return report.failAt (line, shown (token) + " is beyond the range of float (not finite)");
+  return acceptNumber (report, line, token, parseFloat (token, value), " is beyond the range of float (not finite)");
 }
 
 /** \brief A value that is read but not kept must still be a number (NaN allowed). */
@@ -206,15 +207,7 @@ bool
 checkNumber (Reporter& report, std::size_t line, std::string_view token)
 {
   double value;
-  switch (parseReal (token, value)) {
-  case Number::kOk:
-    return true;
-  case Number::kNotANumber:
-    return report.failAt (line, shown (token) + " is not a number");
-  case Number::kOutOfRange:
-    break;
-  }
-  return report.failAt (line, shown (token) + " is out of range");
+  return acceptNumber (report, line, token, parseReal (token, value), " is out of range");
 }
 
 /** \brief A whole token as a count; what names it in the messages. */

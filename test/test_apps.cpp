@@ -3,6 +3,8 @@
 #include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/shape_io.h>
 
+#include "temporary_directory.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -11,6 +13,7 @@
 #include <sys/wait.h>
 
 using namespace pcl::symmatch;
+using pcl::symmatch::test::TemporaryDirectory;
 
 namespace {
 
@@ -26,17 +29,10 @@ protected:
   void
   SetUp () override
   {
-    char pattern[] = "/tmp/symmatch_apps_XXXXXX";
-    ASSERT_NE (::mkdtemp (pattern), nullptr);
-    dir_ = pattern;
+    dir_ = directory_.path ();
+    ASSERT_FALSE (dir_.empty ());
     ASSERT_EQ (run (FIGURE_APP, "-points 800 -pose 3 -symmetry " + path ("a.sym") + " " + path ("a.ply")).status, 0);
     ASSERT_EQ (run (FIGURE_APP, "-points 800 -pose 4 " + path ("b.ply")).status, 0);
-  }
-
-  void
-  TearDown () override
-  {
-    std::system (("rm -rf " + dir_).c_str ());
   }
 
   std::string
@@ -68,6 +64,7 @@ protected:
     EXPECT_NE (result.errors.find (reason), std::string::npos) << result.errors;
   }
 
+  TemporaryDirectory directory_{"test_apps"};
   std::string dir_;
 };
 

@@ -1,6 +1,8 @@
 #include <pcl/symmatch/dataset.h>
 #include <pcl/symmatch/random.h>
 
+#include "temporary_directory.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +13,7 @@
 #include <unistd.h>
 
 using namespace pcl::symmatch;
+using pcl::symmatch::test::TemporaryDirectory;
 namespace fs = std::filesystem;
 
 namespace {
@@ -22,16 +25,8 @@ protected:
   void
   SetUp () override
   {
-    std::string pattern = (fs::temp_directory_path () / "symmatch_dataset_XXXXXX").string ();
-    ASSERT_NE (mkdtemp (pattern.data ()), nullptr);
-    root_ = pattern;
-  }
-
-  void
-  TearDown () override
-  {
-    std::error_code code;
-    fs::remove_all (root_, code);
+    root_ = directory_.path ();
+    ASSERT_FALSE (root_.empty ());
   }
 
   static void
@@ -77,6 +72,7 @@ protected:
     return folder;
   }
 
+  TemporaryDirectory directory_{"test_dataset"};
   fs::path root_;
 };
 

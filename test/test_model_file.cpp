@@ -1,6 +1,8 @@
 #include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/random.h>
 
+#include "temporary_directory.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,6 +21,7 @@
 #include <sys/stat.h>
 
 using namespace pcl::symmatch;
+using pcl::symmatch::test::TemporaryDirectory;
 namespace fs = std::filesystem;
 
 namespace {
@@ -116,24 +119,14 @@ expectSameModel (const EmbeddingModel& a, const EmbeddingModel& b)
   EXPECT_EQ (0, std::memcmp (ba.data (), bb.data (), ba.size () * sizeof (float)));
 }
 
-bool
-hasTemporaryFiles (const std::string& directory)
-{
-  for (const auto& entry : fs::directory_iterator (directory))
-    if (entry.path ().filename ().string ().find (".tmp.") != std::string::npos)
-      return true;
-  return false;
-}
-
 class ModelFileTest : public ::testing::Test
 {
 protected:
   void
   SetUp () override
   {
-    std::string pattern = ::testing::TempDir () + "test_model_file.XXXXXX";
-    ASSERT_NE (nullptr, ::mkdtemp (pattern.data ()));
-    dir_ = pattern;
+    dir_ = directory_.path ();
+    ASSERT_FALSE (dir_.empty ());
     path_ = dir_ + "/model.bin";
 
     const PointNetConfig config{{8, 16}, {8}, {16, 8}, 4};
@@ -151,13 +144,6 @@ protected:
     buffers_at_ = kParametersAt + 4 * parameters_ + 8;
   }
 
-  void
-  TearDown () override
-  {
-    std::error_code ignored;
-    fs::remove_all (dir_, ignored);
-  }
-
   /** \brief deserializeModel must fail with a one-line reason; returns it. */
   std::string
   rejection (const std::string& bytes)
@@ -169,6 +155,7 @@ protected:
     return error;
   }
 
+  TemporaryDirectory directory_{"test_model_file"};
   std::string dir_, path_;
   EmbeddingModel::Ptr model_;
   std::string bytes_;
@@ -447,7 +434,7 @@ TEST_F (ModelFileTest, OverwriteLeavesNoTemporaryFiles)
   ASSERT_TRUE (saveModel (other, path_, error)) << error;
   ASSERT_EQ (0, ::stat (path_.c_str (), &st));
   EXPECT_EQ (0640u, st.st_mode & 07777u);
-  EXPECT_FALSE (hasTemporaryFiles (dir_));
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
   const EmbeddingModel::Ptr loaded = loadModel (path_, error);
   ASSERT_NE (nullptr, loaded) << error;
   expectSameModel (other, *loaded);
@@ -468,7 +455,7 @@ TEST_F (ModelFileTest, SaveOverADirectoryFailsAndCleansUp)
   EXPECT_FALSE (saveModel (*model_, path_, error));
   EXPECT_NE (std::string::npos, error.find ("cannot replace")) << error;
   EXPECT_TRUE (fs::is_directory (path_));
-  EXPECT_FALSE (hasTemporaryFiles (dir_));
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
 }
 
 TEST_F (ModelFileTest, FailedWriteKeepsThePreviousFile)
@@ -491,7 +478,7 @@ TEST_F (ModelFileTest, FailedWriteKeepsThePreviousFile)
 
   EXPECT_FALSE (saved_ok);
   EXPECT_NE (std::string::npos, error.find ("cannot write")) << error;
-  EXPECT_FALSE (hasTemporaryFiles (dir_));
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
   const EmbeddingModel::Ptr loaded = loadModel (path_, error);
   ASSERT_NE (nullptr, loaded) << error;
   expectSameModel (*model_, *loaded);
@@ -513,5 +500,5 @@ TEST_F (ModelFileTest, UnloadableModelIsNotSaved)
   const EmbeddingModel::Ptr loaded = loadModel (path_, error);
   ASSERT_NE (nullptr, loaded) << error;
   expectSameModel (*model_, *loaded);
-  EXPECT_FALSE (hasTemporaryFiles (dir_));
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
 }

@@ -7,6 +7,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include "temporary_directory.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -26,6 +28,7 @@
 #include <sys/stat.h>
 
 using namespace pcl::symmatch;
+using pcl::symmatch::test::TemporaryDirectory;
 namespace fs = std::filesystem;
 
 namespace {
@@ -77,15 +80,6 @@ randomBytes (Random& random, std::size_t size)
   return bytes;
 }
 
-bool
-hasTemporaryFiles (const std::string& directory)
-{
-  for (const auto& entry : fs::directory_iterator (directory))
-    if (entry.path ().filename ().string ().find (".tmp.") != std::string::npos)
-      return true;
-  return false;
-}
-
 void
 expectSamePoints (const Cloud& expected, const Cloud& actual)
 {
@@ -128,16 +122,8 @@ protected:
   void
   SetUp () override
   {
-    std::string pattern = ::testing::TempDir () + "test_shape_io.XXXXXX";
-    ASSERT_NE (nullptr, ::mkdtemp (pattern.data ()));
-    dir_ = pattern;
-  }
-
-  void
-  TearDown () override
-  {
-    std::error_code ignored;
-    fs::remove_all (dir_, ignored);
+    dir_ = directory_.path ();
+    ASSERT_FALSE (dir_.empty ());
   }
 
   std::string
@@ -197,6 +183,7 @@ protected:
     }
   }
 
+  TemporaryDirectory directory_{"test_shape_io"};
   std::string dir_;
 };
 
@@ -766,7 +753,7 @@ TEST_F (ShapeIoTest, UnloadableIndexMapsAreNotSaved)
   EXPECT_FALSE (saveIndexMap (path ("m.txt"), {1, -1, 2}, error));
   EXPECT_MENTIONS (error, "entry 1 is negative");
   EXPECT_EQ ("1\n2\n", readBytes (path ("m.txt")));
-  EXPECT_FALSE (hasTemporaryFiles (dir_));
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
 }
 
 // ---------------------------------------------------------------------------------------
@@ -821,7 +808,7 @@ TEST_F (ShapeIoTest, ColoredPlyRoundTrips)
     EXPECT_EQ (cloud[i].b, colors[i].b);
   }
   EXPECT_NE (std::string::npos, readBytes (path ("c.ply")).find ("format binary_little_endian"));
-  EXPECT_FALSE (hasTemporaryFiles (dir_));
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
 }
 
 TEST_F (ShapeIoTest, UnloadableColoredCloudsAreNotSaved)
@@ -836,7 +823,7 @@ TEST_F (ShapeIoTest, UnloadableColoredCloudsAreNotSaved)
   EXPECT_FALSE (saveColoredPly (path ("c.ply"), cloud, error));
   EXPECT_MENTIONS (error, "point 1 is not finite");
   EXPECT_EQ (before, readBytes (path ("c.ply")));
-  EXPECT_FALSE (hasTemporaryFiles (dir_));
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
 }
 
 TEST_F (ShapeIoTest, OverwriteKeepsTheModeAndLeavesNoTemporaryFiles)
@@ -853,7 +840,7 @@ TEST_F (ShapeIoTest, OverwriteKeepsTheModeAndLeavesNoTemporaryFiles)
     ASSERT_TRUE (write (file, error)) << error;
     ASSERT_EQ (0, ::stat (file.c_str (), &status));
     EXPECT_EQ (0640u, status.st_mode & 07777u);
-    EXPECT_FALSE (hasTemporaryFiles (dir_));
+    EXPECT_FALSE (directory_.hasTemporaryFiles ());
   }
 }
 
@@ -879,7 +866,7 @@ TEST_F (ShapeIoTest, SaveOverADirectoryFailsAndCleansUp)
     EXPECT_FALSE (write (file, error));
     EXPECT_MENTIONS (error, "cannot replace");
     EXPECT_EQ ("kept", readBytes (file + "/inside"));
-    EXPECT_FALSE (hasTemporaryFiles (dir_));
+    EXPECT_FALSE (directory_.hasTemporaryFiles ());
   }
 }
 
@@ -906,7 +893,7 @@ TEST_F (ShapeIoTest, FailedWriteKeepsThePreviousFile)
     EXPECT_MENTIONS (error, "cannot write");
     EXPECT_EQ (std::string::npos, error.find ('\n')) << error;
     EXPECT_EQ ("previous content", readBytes (file));
-    EXPECT_FALSE (hasTemporaryFiles (dir_));
+    EXPECT_FALSE (directory_.hasTemporaryFiles ());
   }
 }
 
