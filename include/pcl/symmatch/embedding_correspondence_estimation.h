@@ -95,12 +95,12 @@ public:
   const Descriptors&
   getSourceDescriptors () const
   {
-    return source_descriptors_;
+    return *source_descriptors_;
   }
   const Descriptors&
   getTargetDescriptors () const
   {
-    return target_descriptors_;
+    return *target_descriptors_;
   }
 
 private:
@@ -109,7 +109,9 @@ private:
   bool reciprocal_ = false;
   float max_distance_ = std::numeric_limits<float>::max ();
   unsigned int threads_ = 0;
-  Descriptors source_descriptors_, target_descriptors_;
+  // Shared with the search of the last compute, so handing them over needs no copy.
+  typename Descriptors::Ptr source_descriptors_ = std::make_shared<Descriptors> (),
+                            target_descriptors_ = std::make_shared<Descriptors> ();
 };
 
 /** \brief For each point, the index it is matched to, or -1 (a map of a cloud's size). */

@@ -53,7 +53,7 @@ EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::compute (pcl::Correspond
   estimation.setModel (model_);
   estimation.setNumberOfThreads (threads_);
   for (auto [cloud, descriptors] :
-       {std::make_pair (source_, &source_descriptors_), std::make_pair (target_, &target_descriptors_)}) {
+       {std::make_pair (source_, source_descriptors_), std::make_pair (target_, target_descriptors_)}) {
     estimation.setInputCloud (cloud);
     estimation.compute (*descriptors);
     if (descriptors->size () != cloud->size ())
@@ -61,14 +61,12 @@ EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::compute (pcl::Correspond
   }
   // The search skips what has no descriptor: non-finite source points are not queried.
   pcl::IndicesPtr valid (new pcl::Indices);
-  for (std::size_t i = 0; i < source_descriptors_.size (); ++i)
-    if (std::isfinite (source_descriptors_[i].descriptor[0]))
+  for (std::size_t i = 0; i < source_descriptors_->size (); ++i)
+    if (std::isfinite ((*source_descriptors_)[i].descriptor[0]))
       valid->push_back (pcl::index_t (i));
-  const auto source_ptr = std::make_shared<const Descriptors> (source_descriptors_);
-  const auto target_ptr = std::make_shared<const Descriptors> (target_descriptors_);
   pcl::registration::CorrespondenceEstimation<DescriptorT, DescriptorT> search;
-  search.setInputTarget (target_ptr);
-  search.setInputSource (source_ptr);
+  search.setInputTarget (target_descriptors_);
+  search.setInputSource (source_descriptors_);
   search.setIndicesSource (valid);
   const double max_distance = double (max_distance_);
   if (reciprocal_)
