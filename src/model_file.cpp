@@ -1,4 +1,5 @@
 #include <pcl/symmatch/atomic_file.h>
+#include <pcl/symmatch/checksum.h>
 #include <pcl/symmatch/model_file.h>
 
 #include <algorithm>
@@ -25,33 +26,6 @@ constexpr std::size_t kHeaderSizeOffset = 12;
 // Caps the architecture lists so that a corrupted header cannot describe absurd networks.
 constexpr std::uint32_t kMaxLayers = 64;
 constexpr std::uint32_t kMaxWidth = 65536;  // as PointNetConfig::isValid
-
-/** \brief The table of CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), the checksum
- * of zlib, PNG and gzip.
- */
-constexpr std::array<std::uint32_t, 256>
-makeCrcTable ()
-{
-  std::array<std::uint32_t, 256> table{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int bit = 0; bit < 8; ++bit)
-      c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    table[i] = c;
-  }
-  return table;
-}
-
-constexpr std::array<std::uint32_t, 256> kCrcTable = makeCrcTable ();
-
-std::uint32_t
-crc32 (const char* data, std::size_t size)
-{
-  std::uint32_t crc = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < size; ++i)
-    crc = kCrcTable[(crc ^ static_cast<unsigned char> (data[i])) & 0xFFu] ^ (crc >> 8);
-  return crc ^ 0xFFFFFFFFu;
-}
 
 /** \brief Appends little-endian fields whatever the host byte order. */
 class Writer
