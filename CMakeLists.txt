@@ -15,6 +15,11 @@ option(SYMMATCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features registration io filters)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Spectra (Debian libspectra-dev): header-only Lanczos eigensolver, used by src/ only.
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsShiftSolver.h)
+if(NOT SPECTRA_INCLUDE_DIR)
+  message(FATAL_ERROR "Spectra not found (Debian: libspectra-dev; scripts/install_deps.sh installs it)")
+endif()
 
 # The dense matrix products, built for this CPU in a library of their own that exports
 # raw-pointer entry points only (include/pcl/symmatch/gemm.h says why).
@@ -40,6 +45,7 @@ target_include_directories(pcl_symmatch PUBLIC
   $<INSTALL_INTERFACE:include>)
 # Public: the templates in impl/*.hpp call the kernels directly.
 target_link_libraries(pcl_symmatch PUBLIC pcl_symmatch_kernels ${PCL_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_include_directories(pcl_symmatch SYSTEM PRIVATE ${SPECTRA_INCLUDE_DIR})
 target_compile_options(pcl_symmatch PRIVATE -Wall -Wextra)
 # The model the apps use by default (models/README.md says which data trained it).
 set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/synthetic_sup.model)

@@ -22,9 +22,10 @@ printUsage (const char* program)
               "  -truth FILE        the true map (same format as -map): report the mean error\n"
               "  -reciprocal        keep only mutual nearest neighbours\n"
               "  -max_distance F    largest descriptor distance of a match\n"
+              "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
-              program, program::defaultModelText ().c_str ());
+              program, program::defaultModelText ().c_str (), program::zoomout_usage);
 }
 
 }  // namespace
@@ -33,9 +34,9 @@ int
 main (int argc, char** argv)
 {
   std::vector<std::string> files;
-  const int status =
-      program::parseArguments (argc, argv, {"-model", "-map", "-colored", "-truth", "-max_distance", "-threads"},
-                               {"-reciprocal"}, 2, "a source and a target shape", printUsage, files);
+  const int status = program::parseArguments (
+      argc, argv, program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-max_distance", "-threads"}),
+      {"-reciprocal", "-zoomout"}, 2, "a source and a target shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path;
@@ -50,7 +51,10 @@ main (int argc, char** argv)
     return 1;
   }
   int threads;
-  if (!program::readThreads (argc, argv, threads))
+  bool zoomout;
+  ZoomOutOptions zoomout_options;
+  if (!program::readThreads (argc, argv, threads) ||
+      !program::readZoomOut (argc, argv, threads, zoomout, zoomout_options))
     return 1;
   const EmbeddingModel::Ptr model = program::loadDescriptorModel (model_path);
   if (!model)
@@ -82,7 +86,14 @@ main (int argc, char** argv)
     return 1;  // the estimator has said why
   print_info ("embedding and matching: %.0f ms, %zu correspondences\n", timer.toc (), correspondences.size ());
 
-  const std::vector<int> map = toIndexMap (correspondences, source->size ());
+  std::vector<int> map = toIndexMap (correspondences, source->size ());
+  if (zoomout) {
+    LaplacianBasis source_basis, target_basis;
+    if (!program::computeZoomOutBasis (files[0], *source, zoomout_options.k_end, source_basis) ||
+        !program::computeZoomOutBasis (files[1], *target, zoomout_options.k_end, target_basis) ||
+        !program::refineWithZoomOut (source_basis, target_basis, zoomout_options, map))
+      return 1;
+  }
   pcl::PointCloud<pcl::PointXYZRGB> picture;
   if (!colored_path.empty ())
     sideBySide (*source, *target, map, picture);

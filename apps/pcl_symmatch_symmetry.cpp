@@ -19,9 +19,10 @@ printUsage (const char* program)
               "  -colored FILE.ply  the shape with symmetric points in one colour\n"
               "  -truth FILE        the true self-map (same format as -map): report the mean error\n"
               "  -axis x|y|z        the axis the shape is reflected along (default x)\n"
+              "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
-              program, program::defaultModelText ().c_str ());
+              program, program::defaultModelText ().c_str (), program::zoomout_usage);
 }
 
 }  // namespace
@@ -30,8 +31,9 @@ int
 main (int argc, char** argv)
 {
   std::vector<std::string> files;
-  const int status = program::parseArguments (argc, argv, {"-model", "-map", "-colored", "-truth", "-axis", "-threads"},
-                                              {}, 1, "one shape", printUsage, files);
+  const int status = program::parseArguments (
+      argc, argv, program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-axis", "-threads"}),
+      {"-zoomout"}, 1, "one shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path, axis_name = "x";
@@ -46,7 +48,10 @@ main (int argc, char** argv)
     return 1;
   }
   int threads;
-  if (!program::readThreads (argc, argv, threads))
+  bool zoomout;
+  ZoomOutOptions zoomout_options;
+  if (!program::readThreads (argc, argv, threads) ||
+      !program::readZoomOut (argc, argv, threads, zoomout, zoomout_options))
     return 1;
   const EmbeddingModel::Ptr model = program::loadDescriptorModel (model_path);
   if (!model)
@@ -73,6 +78,13 @@ main (int argc, char** argv)
   if (!symmetry.compute (correspondences, self_map))
     return 1;  // the estimator has said why
   print_info ("embedding and matching: %.0f ms\n", timer.toc ());
+  if (zoomout) {
+    // The same refinement as for two shapes, from the symmetry map, with one basis for both.
+    LaplacianBasis basis;
+    if (!program::computeZoomOutBasis (files[0], *cloud, zoomout_options.k_end, basis) ||
+        !program::refineWithZoomOut (basis, basis, zoomout_options, self_map))
+      return 1;
+  }
 
   pcl::PointCloud<pcl::PointXYZRGB> picture;
   if (!colored_path.empty ())

@@ -3,17 +3,26 @@
 
 #include <pcl/symmatch/command_line.h>
 #include <pcl/symmatch/default_model.h>
+#include <pcl/symmatch/laplace_beltrami.h>
 #include <pcl/symmatch/map_error.h>
 #include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/point_types.h>
 #include <pcl/symmatch/shape_io.h>
+#include <pcl/symmatch/zoomout.h>
 
 #include <pcl/common/common.h>
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <climits>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pcl {
@@ -52,6 +61,114 @@ readThreads (int argc, char** argv, int& threads)
     pcl::console::print_error ("-threads must be 0 (all cores) or more\n");
     return false;
   }
+  return true;
+}
+
+/** \brief The usage lines of -zoomout and its options. */
+constexpr const char* zoomout_usage =
+    "  -zoomout           refine the map with ZoomOut on Laplace-Beltrami bases (of the mesh for an\n"
+    "                     .off file with faces, else of the point cloud); every point is then matched\n"
+    "  -zoomout_k0 N      first basis size (default 20)\n"
+    "  -zoomout_k1 N      last basis size, less than each shape's point count (default 100)\n"
+    "  -zoomout_step N    basis size step (default 5)\n";
+
+/** \brief options followed by the options of ZoomOut, for parseArguments (-zoomout itself is a
+ * switch).
+ */
+inline std::vector<std::string>
+withZoomOutOptions (std::vector<std::string> options)
+{
+  options.insert (options.end (), {"-zoomout_k0", "-zoomout_k1", "-zoomout_step"});
+  return options;
+}
+
+/** \brief Reads -zoomout and its options into options (threads from -threads); false with a
+ * one-line error for a value that is not a whole number, a schedule that is not
+ * 1 <= k0 <= k1 with step >= 1, or options without -zoomout.
+ */
+inline bool
+readZoomOut (int argc, char** argv, int threads, bool& enabled, ZoomOutOptions& options)
+{
+  enabled = pcl::console::find_switch (argc, argv, "-zoomout");
+  options = ZoomOutOptions ();
+  options.threads = threads;
+  const std::pair<const char*, int*> values[] = {
+      {"-zoomout_k0", &options.k_start}, {"-zoomout_k1", &options.k_end}, {"-zoomout_step", &options.step}};
+  for (const auto& [name, value] : values) {
+    const int index = pcl::console::find_argument (argc, argv, name);
+    if (index < 0)
+      continue;
+    if (!enabled) {
+      pcl::console::print_error ("%s needs -zoomout\n", name);
+      return false;
+    }
+    // parseArguments has checked that a value follows; pcl's parse_argument would ignore junk.
+    const char* text = argv[index + 1];
+    char* end = nullptr;
+    errno = 0;
+    const long number = std::strtol (text, &end, 10);
+    if (end == text || *end != '\0' || errno != 0 || number < INT_MIN || number > INT_MAX) {
+      pcl::console::print_error ("%s must be a whole number, not '%s'\n", name, text);
+      return false;
+    }
+    *value = static_cast<int> (number);
+  }
+  if (options.k_start < 1 || options.step < 1) {
+    pcl::console::print_error ("-zoomout_k0 and -zoomout_step must be at least 1 (got %d and %d)\n", options.k_start,
+                               options.step);
+    return false;
+  }
+  if (options.k_end < options.k_start) {
+    pcl::console::print_error ("-zoomout_k1 (%d) must be at least -zoomout_k0 (%d)\n", options.k_end, options.k_start);
+    return false;
+  }
+  return true;
+}
+
+/** \brief The count first eigenpairs of a loaded shape's Laplacian: its mesh's when path is an
+ * OFF file with faces, else the point cloud's. Prints which and the time; false with a
+ * one-line error.
+ */
+inline bool
+computeZoomOutBasis (const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& vertices, int count,
+                     LaplacianBasis& basis)
+{
+  pcl::console::TicToc timer;
+  timer.tic ();
+  std::string extension = std::filesystem::path (path).extension ().string ();
+  std::transform (extension.begin (), extension.end (), extension.begin (),
+                  [] (unsigned char c) { return static_cast<char> (std::tolower (c)); });
+  std::vector<Eigen::Vector3i> triangles;
+  std::string error;
+  if (extension == ".off") {
+    pcl::PointCloud<pcl::PointXYZ> mesh_vertices;
+    // Without (usable) faces an OFF file is a point cloud, as loadShape reads it.
+    if (!loadMesh (path, mesh_vertices, triangles, error))
+      triangles.clear ();
+  }
+  if (!computeShapeBasis (vertices, triangles, count, basis, error)) {
+    pcl::console::print_error ("%s: %s\n", path.c_str (), error.c_str ());
+    return false;
+  }
+  pcl::console::print_info ("basis of %s: %d eigenpairs of the %s Laplacian, %.0f ms\n", path.c_str (), count,
+                            triangles.empty () ? "point-cloud" : "mesh", timer.toc ());
+  return true;
+}
+
+/** \brief Refines map with zoomOut and prints the time; false with a one-line error. */
+inline bool
+refineWithZoomOut (const LaplacianBasis& source, const LaplacianBasis& target, const ZoomOutOptions& options,
+                   std::vector<int>& map)
+{
+  pcl::console::TicToc timer;
+  timer.tic ();
+  std::string error;
+  if (!zoomOut (source, target, options, map, error)) {
+    pcl::console::print_error ("ZoomOut: %s\n", error.c_str ());
+    return false;
+  }
+  pcl::console::print_info ("ZoomOut %d -> %d, step %d: %.0f ms\n", options.k_start, options.k_end, options.step,
+                            timer.toc ());
   return true;
 }
 

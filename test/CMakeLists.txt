@@ -31,6 +31,10 @@ symmatch_expect_failure(train_synthetic_no_output "expected one output model pat
 symmatch_expect_failure(train_synthetic_unwritable "No such file"
   $<TARGET_FILE:pcl_symmatch_train_synthetic> -iterations 1 -pairs 2 -points 64 -pool 200
   ${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/out.model)
+symmatch_expect_failure(match_bad_zoomout_k1 "-zoomout_k1 (5) must be at least -zoomout_k0 (20)"
+  $<TARGET_FILE:pcl_symmatch_match> -zoomout -zoomout_k1 5 a.ply b.ply)
+symmatch_expect_failure(symmetry_bad_zoomout_step "-zoomout_step must be at least 1"
+  $<TARGET_FILE:pcl_symmatch_symmetry> -zoomout -zoomout_step 0 a.ply)
 
 # test_apps runs the programs themselves.
 target_compile_definitions(test_apps PRIVATE

@@ -9,6 +9,8 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <numeric>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -119,6 +121,51 @@ TEST_F (AppsTest, SymmetryWritesMapAndPicture)
   EXPECT_EQ (run (SYMMETRY_APP, "-truth " + path ("a.sym") + " " + path ("a.ply")).status, 0);
 }
 
+TEST_F (AppsTest, ZoomOutRefinesMatchAndSymmetry)
+{
+  pcl::PointCloud<pcl::PointXYZ> a, b;
+  std::string error;
+  ASSERT_TRUE (loadShape (path ("a.ply"), a, error));
+  ASSERT_TRUE (loadShape (path ("b.ply"), b, error));
+  std::ofstream identity (path ("ab.truth"));
+  for (int i = 0; i < 800; ++i)
+    identity << i << "\n";
+  identity.close ();
+  // The mean distance to the true match (the identity) or mirror point, in figure heights.
+  auto mean = [] (const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<int>& map,
+                  const std::vector<int>& truth) {
+    double total = 0;
+    for (std::size_t i = 0; i < map.size (); ++i)
+      total += (cloud[map[i]].getVector3fMap () - cloud[truth[i]].getVector3fMap ()).norm ();
+    return total / static_cast<double> (map.size ());
+  };
+  std::vector<int> truth (800);
+  std::iota (truth.begin (), truth.end (), 0);
+
+  RunResult result = run (MATCH_APP, "-map " + path ("plain.map") + " " + path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  result = run (MATCH_APP, "-zoomout -truth " + path ("ab.truth") + " -map " + path ("zo.map") + " " + path ("a.ply") +
+                               " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  const std::vector<int> refined = readMap (path ("zo.map"));
+  ASSERT_EQ (refined.size (), 800u);
+  const double plain_error = mean (b, readMap (path ("plain.map")), truth), refined_error = mean (b, refined, truth);
+  // Measured: 0.019 -> 0.0058 (1.5 % -> 0.45 % of the diagonal); symmetry (k 10-60) 0.022 -> 0.0081.
+  EXPECT_LT (refined_error, 0.7 * plain_error);
+
+  const std::vector<int> mirror = readMap (path ("a.sym"));
+  result = run (SYMMETRY_APP, "-map " + path ("plain.sym") + " " + path ("a.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  result = run (SYMMETRY_APP, "-zoomout -zoomout_k0 10 -zoomout_k1 60 -zoomout_step 10 -truth " + path ("a.sym") +
+                                  " -map " + path ("zo.sym") + " " + path ("a.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  const double plain_symmetry = mean (a, readMap (path ("plain.sym")), mirror);
+  const double refined_symmetry = mean (a, readMap (path ("zo.sym")), mirror);
+  std::cout << "figures of 800 points, mean error without and with ZoomOut: match " << plain_error << " -> "
+            << refined_error << ", symmetry " << plain_symmetry << " -> " << refined_symmetry << "\n";
+  EXPECT_LT (refined_symmetry, 0.7 * plain_symmetry);
+}
+
 TEST_F (AppsTest, HelpExitsCleanly)
 {
   for (const char* app : {MATCH_APP, SYMMETRY_APP, FIGURE_APP})
@@ -158,6 +205,14 @@ TEST_F (AppsTest, BadInputGivesOneLineAndNonZeroExit)
   std::ofstream (path ("short.txt")) << "0\n1\n";
   expectFailure (SYMMETRY_APP, "-truth " + path ("short.txt") + " " + a, "2 entries");
   expectFailure (MATCH_APP, "-truth " + path ("missing.txt") + " " + a + " " + b, "missing.txt");
+
+  expectFailure (MATCH_APP, "-zoomout -zoomout_k1 10 " + a + " " + b, "-zoomout_k1 (10) must be at least");
+  expectFailure (MATCH_APP, "-zoomout -zoomout_k1 many " + a + " " + b, "-zoomout_k1 must be a whole number");
+  expectFailure (MATCH_APP, "-zoomout -zoomout_k1 800 " + a + " " + b, "fewer than the points");
+  expectFailure (MATCH_APP, "-zoomout_k1 50 " + a + " " + b, "-zoomout_k1 needs -zoomout");
+  expectFailure (SYMMETRY_APP, "-zoomout -zoomout_step 0 " + a, "-zoomout_step must be at least 1");
+  expectFailure (SYMMETRY_APP, "-zoomout -zoomout_k0 -3 " + a, "-zoomout_k0");
+  expectFailure (SYMMETRY_APP, "-zoomout " + a + " -zoomout_k1", "needs a value");
 
   expectFailure (FIGURE_APP, "-points 0 " + path ("f.ply"), "-points");
   expectFailure (FIGURE_APP, "", "expected one output file");

@@ -18,12 +18,13 @@ namespace symmatch {
  * and the true one, divided by sqrt (getArea ()).
  *
  * The constructor builds, once, the cotangent Laplacian K, the lumped (barycentric) mass
- * matrix M and two sparse Cholesky (LDLT) factorisations: of M + t K, the heat flow over the
- * time t = (mean edge length)^2, and of K + 1e-8 M, the Poisson problem (the small mass term
- * removes the constant null space of K). compute () then costs two sparse back-substitutions
- * per source: one step of heat flow from the source, the normalised negative gradient of the
- * heat per triangle, and the function whose gradient best fits that field, shifted so that
- * the source is at 0. On 2 cores, all 5041 sources of a 5041-vertex mesh take 2 s.
+ * matrix M (both by meshLaplacian, laplace_beltrami.h) and two sparse Cholesky (LDLT)
+ * factorisations: of M + t K, the heat flow over the time t = (mean edge length)^2, and of
+ * K + 1e-8 M, the Poisson problem (the small mass term removes the constant null space of
+ * K). compute () then costs two sparse back-substitutions per source: one step of heat flow
+ * from the source, the normalised negative gradient of the heat per triangle, and the
+ * function whose gradient best fits that field, shifted so that the source is at 0. On 2
+ * cores, all 5041 sources of a 5041-vertex mesh take 2 s.
  *
  * Accuracy (test_geodesic_distance): on a unit icosphere of 10242 vertices, the mean relative
  * error against exact great-circle distances is 0.74 % (each vertex but the source, 4
