@@ -45,3 +45,9 @@ add_dependencies(test_apps pcl_symmatch_match pcl_symmatch_symmetry pcl_symmatch
 
 # test_dataset reads the real benchmark data (read-only, never copied) when it is there.
 target_compile_definitions(test_dataset PRIVATE SYMMATCH_TEST_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
+
+# test_eval_app runs the evaluation on datasets it writes, and on the benchmark when present.
+target_compile_definitions(test_eval_app PRIVATE
+  EVAL_APP="$<TARGET_FILE:pcl_symmatch_eval>"
+  SYMMATCH_TEST_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
+add_dependencies(test_eval_app pcl_symmatch_eval)

@@ -1,0 +1,155 @@
+#pragma once
+// The methods the evaluation compares, each as a per-point descriptor matched by nearest
+// neighbour: the learned embedding, PCL's FPFH and SHOT, and centred coordinates (the
+// trivial baseline: the nearest point in 3D once both shapes are centred).
+
+#include <pcl/symmatch/embedding_estimation.h>
+#include <pcl/symmatch/embedding_model.h>
+#include <pcl/symmatch/point_types.h>
+
+#include <pcl/common/centroid.h>
+#include <pcl/features/fpfh_omp.h>
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/features/shot_omp.h>
+#include <pcl/search/kdtree.h>
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+namespace program {
+
+enum class DescriptorMethod
+{
+  LEARNED,
+  FPFH,
+  SHOT,
+  TRIVIAL
+};
+
+/** \brief What the descriptors need: the model, and the radii as fractions of a length
+ * unit given per shape (the evaluation uses sqrt (surface area), which an isometry keeps).
+ */
+struct DescriptorOptions
+{
+  EmbeddingModel::ConstPtr model;
+  double normal_radius = 0.03;
+  double fpfh_radius = 0.2;
+  double shot_radius = 0.15;
+  int threads = 0;
+};
+
+inline bool
+parseDescriptorMethod (const std::string& name, DescriptorMethod& method)
+{
+  static const std::pair<const char*, DescriptorMethod> names[] = {{"learned", DescriptorMethod::LEARNED},
+                                                                   {"fpfh", DescriptorMethod::FPFH},
+                                                                   {"shot", DescriptorMethod::SHOT},
+                                                                   {"trivial", DescriptorMethod::TRIVIAL}};
+  for (const auto& entry : names)
+    if (name == entry.first) {
+      method = entry.second;
+      return true;
+    }
+  return false;
+}
+
+namespace detail {
+
+/** \brief One descriptor per row, from the array values () returns; a point PCL could not
+ * describe (too few neighbours in the radius: NaN) gets zeros, so it still gets a match,
+ * as a user's pipeline would give it.
+ */
+template <int Size, typename Descriptor, typename Values>
+Eigen::MatrixXf
+toRows (const pcl::PointCloud<Descriptor>& descriptors, Values values)
+{
+  Eigen::MatrixXf rows (Eigen::Index (descriptors.size ()), Size);
+  for (std::size_t i = 0; i < descriptors.size (); ++i) {
+    const Eigen::Map<const Eigen::RowVectorXf> row (values (descriptors[i]), Size);
+    if (row.allFinite ())
+      rows.row (Eigen::Index (i)) = row;
+    else
+      rows.row (Eigen::Index (i)).setZero ();
+  }
+  return rows;
+}
+
+}  // namespace detail
+
+/** \brief The descriptors of cloud, one row per point. */
+inline bool
+describePoints (DescriptorMethod method, const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, double unit,
+                const DescriptorOptions& options, Eigen::MatrixXf& rows, std::string& error)
+{
+  if (method == DescriptorMethod::TRIVIAL) {
+    Eigen::Vector4f centroid;
+    pcl::compute3DCentroid (*cloud, centroid);
+    rows.resize (Eigen::Index (cloud->size ()), 3);
+    for (std::size_t i = 0; i < cloud->size (); ++i)
+      rows.row (Eigen::Index (i)) = ((*cloud)[i].getVector3fMap () - centroid.head<3> ()).transpose ();
+    return true;
+  }
+  if (method == DescriptorMethod::LEARNED) {
+    EmbeddingEstimation<pcl::PointXYZ, pcl::SymmatchSignature20> estimation;
+    estimation.setModel (options.model);
+    estimation.setNumberOfThreads (unsigned (options.threads));
+    estimation.setInputCloud (cloud);
+    pcl::PointCloud<pcl::SymmatchSignature20> descriptors;
+    estimation.compute (descriptors);
+    if (descriptors.size () != cloud->size ()) {
+      error = "the embedding failed";
+      return false;
+    }
+    rows = detail::toRows<20> (descriptors, [] (const pcl::SymmatchSignature20& d) { return d.descriptor; });
+    return true;
+  }
+  const auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ();
+  const auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> normal_estimation (unsigned (options.threads));
+  normal_estimation.setInputCloud (cloud);
+  normal_estimation.setSearchMethod (tree);
+  normal_estimation.setRadiusSearch (options.normal_radius * unit);
+  // Normals towards the outside of a closed body: away from its centroid.
+  Eigen::Vector4f centroid;
+  pcl::compute3DCentroid (*cloud, centroid);
+  normal_estimation.compute (*normals);
+  for (std::size_t i = 0; i < cloud->size (); ++i) {
+    pcl::Normal& n = (*normals)[i];
+    if (n.getNormalVector3fMap ().dot ((*cloud)[i].getVector3fMap () - centroid.head<3> ()) < 0.0f)
+      n.getNormalVector3fMap () *= -1.0f;
+  }
+  if (method == DescriptorMethod::FPFH) {
+    pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> estimation (unsigned (options.threads));
+    estimation.setInputCloud (cloud);
+    estimation.setInputNormals (normals);
+    estimation.setSearchMethod (tree);
+    estimation.setRadiusSearch (options.fpfh_radius * unit);
+    pcl::PointCloud<pcl::FPFHSignature33> descriptors;
+    estimation.compute (descriptors);
+    rows = detail::toRows<33> (descriptors, [] (const pcl::FPFHSignature33& d) { return d.histogram; });
+  }
+  else {
+    pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> estimation (unsigned (options.threads));
+    estimation.setInputCloud (cloud);
+    estimation.setInputNormals (normals);
+    estimation.setSearchMethod (tree);
+    estimation.setRadiusSearch (options.shot_radius * unit);
+    pcl::PointCloud<pcl::SHOT352> descriptors;
+    estimation.compute (descriptors);
+    rows = detail::toRows<352> (descriptors, [] (const pcl::SHOT352& d) { return d.descriptor; });
+  }
+  if (Eigen::Index (cloud->size ()) != rows.rows ()) {
+    error = "the descriptor estimation failed";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace program
+}  // namespace symmatch
+}  // namespace pcl

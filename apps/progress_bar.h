@@ -1,0 +1,70 @@
+#pragma once
+// A progress bar on stderr for the long-running programs.
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include <unistd.h>
+
+namespace pcl {
+namespace symmatch {
+namespace program {
+
+/** \brief Redraws "[#####     ] 12/380 what, 3.2/s, ETA 1m54s" in place on a terminal;
+ * elsewhere (a log file) it prints a line at every tenth of the way, so logs stay short.
+ */
+class ProgressBar
+{
+public:
+  ProgressBar (std::size_t total, std::string what)
+  : total_ (total), what_ (std::move (what)), start_ (std::chrono::steady_clock::now ()),
+    terminal_ (::isatty (STDERR_FILENO) != 0)
+  {}
+
+  /** \brief Records that done of total are finished (call from one thread). */
+  void
+  update (std::size_t done, const std::string& status = "")
+  {
+    const double elapsed = std::chrono::duration<double> (std::chrono::steady_clock::now () - start_).count ();
+    const std::size_t tenth = total_ ? done * 10 / total_ : 10;
+    if (!terminal_ && tenth == last_tenth_ && done != total_)
+      return;
+    last_tenth_ = tenth;
+    constexpr int width = 30;
+    const int filled = total_ ? int (width * done / total_) : width;
+    const double rate = elapsed > 0.0 ? double (done) / elapsed : 0.0;
+    const double remaining = rate > 0.0 ? double (total_ - done) / rate : 0.0;
+    std::fprintf (stderr, "%s[%s%s] %zu/%zu %s, %.2f/s, ETA %s%s%s", terminal_ ? "\r" : "",
+                  std::string (filled, '#').c_str (), std::string (width - filled, ' ').c_str (), done, total_,
+                  what_.c_str (), rate, duration (remaining).c_str (), status.empty () ? "" : ", ", status.c_str ());
+    std::fprintf (stderr, terminal_ && done != total_ ? "\033[K" : "\n");
+    std::fflush (stderr);
+  }
+
+  /** \brief "1h02m", "3m07s" or "12s". */
+  static std::string
+  duration (double seconds)
+  {
+    const long s = long (seconds + 0.5);
+    char text[32];
+    if (s >= 3600)
+      std::snprintf (text, sizeof text, "%ldh%02ldm", s / 3600, s / 60 % 60);
+    else if (s >= 60)
+      std::snprintf (text, sizeof text, "%ldm%02lds", s / 60, s % 60);
+    else
+      std::snprintf (text, sizeof text, "%lds", s);
+    return text;
+  }
+
+private:
+  std::size_t total_;
+  std::string what_;
+  std::chrono::steady_clock::time_point start_;
+  bool terminal_;
+  std::size_t last_tenth_ = std::size_t (-1);
+};
+
+}  // namespace program
+}  // namespace symmatch
+}  // namespace pcl

@@ -1,0 +1,249 @@
+// pcl_symmatch_eval, run as a user runs it, on small datasets written by the tests (and on
+// the real benchmark when ../shared/data is present).
+#include "temporary_directory.h"
+#include "test_meshes.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+using pcl::symmatch::test::Cloud;
+using pcl::symmatch::test::TemporaryDirectory;
+using pcl::symmatch::test::Triangles;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult
+{
+  int status;
+  std::string output, errors;
+};
+
+class EvalAppTest : public ::testing::Test
+{
+protected:
+  void
+  SetUp () override
+  {
+    root_ = directory_.path ();
+    ASSERT_FALSE (root_.empty ());
+    pcl::symmatch::test::icosphere (2, sphere_, triangles_);
+  }
+
+  RunResult
+  run (const std::string& args) const
+  {
+    const fs::path out = root_ / "stdout.txt", err = root_ / "stderr.txt";
+    const int raw =
+        std::system ((std::string (EVAL_APP) + " " + args + " > " + out.string () + " 2> " + err.string ()).c_str ());
+    const auto read = [] (const fs::path& path) {
+      std::ifstream in (path);
+      std::stringstream text;
+      text << in.rdbuf ();
+      return text.str ();
+    };
+    return {WIFEXITED (raw) ? WEXITSTATUS (raw) : 128 + WTERMSIG (raw), read (out), read (err)};
+  }
+
+  void
+  expectFailure (const std::string& args, const std::string& reason) const
+  {
+    const RunResult result = run (args);
+    EXPECT_NE (result.status, 0) << args;
+    EXPECT_LT (result.status, 128) << "killed by a signal: " << args;
+    EXPECT_EQ (std::count (result.errors.begin (), result.errors.end (), '\n'), 1) << result.errors;
+    EXPECT_NE (result.errors.find (reason), std::string::npos) << result.errors;
+  }
+
+  /** \brief An ellipsoid with semi-axes (a, b, c), shifted along z: mirror-symmetric in x. */
+  void
+  writeEllipsoid (const fs::path& path, float a, float b, float c, float shift) const
+  {
+    fs::create_directories (path.parent_path ());
+    std::ofstream out (path);
+    out << "OFF\n" << sphere_.size () << " " << triangles_.size () << " 0\n";
+    for (const pcl::PointXYZ& p : sphere_)
+      out << a * p.x << " " << b * p.y << " " << c * p.z + shift << "\n";
+    for (const Eigen::Vector3i& t : triangles_)
+      out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+  }
+
+  /** \brief Ten ellipsoids in one vertex order; the two test shapes differ by a shift only. */
+  fs::path
+  writePoses () const
+  {
+    const fs::path folder = root_ / "poses";
+    for (int s = 0; s < 10; ++s)
+      writeEllipsoid (folder / "off" / ("p" + std::to_string (s) + ".off"), 0.6f + 0.02f * float (std::min (s, 8)),
+                      1.0f, 0.4f, s == 9 ? 0.5f : 0.0f);
+    return folder;
+  }
+
+  /** \brief The poses again as remeshed data: rows in corres/, and the x mirror as symmetry. */
+  fs::path
+  writeRemeshed () const
+  {
+    const fs::path folder = root_ / "remeshed";
+    std::string rows, symmetry;
+    for (std::size_t i = 0; i < sphere_.size (); ++i) {
+      std::size_t mirror = 0;
+      float best = 1e9f;
+      for (std::size_t j = 0; j < sphere_.size (); ++j) {
+        const float d =
+            Eigen::Vector3f (sphere_[i].x + sphere_[j].x, sphere_[i].y - sphere_[j].y, sphere_[i].z - sphere_[j].z)
+                .squaredNorm ();
+        if (d < best) {
+          best = d;
+          mirror = j;
+        }
+      }
+      rows += std::to_string (i + 1) + "\n";
+      symmetry += std::to_string (mirror + 1) + "\n";
+    }
+    for (int s = 0; s < 5; ++s) {
+      const std::string name = "r" + std::to_string (s);
+      writeEllipsoid (folder / "off" / (name + ".off"), 0.6f + 0.05f * float (s), 1.0f, 0.4f, 0.0f);
+      fs::create_directories (folder / "corres");
+      std::ofstream (folder / "corres" / (name + ".vts")) << rows;
+      std::ofstream (folder / "corres" / (name + ".sym.vts")) << symmetry;
+    }
+    return folder;
+  }
+
+  TemporaryDirectory directory_{"test_eval_app"};
+  fs::path root_;
+  Cloud sphere_;
+  Triangles triangles_;
+};
+
+std::size_t
+lineCount (const fs::path& path)
+{
+  std::ifstream in (path);
+  std::size_t lines = 0;
+  for (std::string line; std::getline (in, line);)
+    ++lines;
+  return lines;
+}
+
+}  // namespace
+
+TEST_F (EvalAppTest, TableCsvCurvesAndPlotForSeveralMethods)
+{
+  const fs::path folder = writePoses ();
+  const fs::path csv = root_ / "pairs.csv", curve = root_ / "curve.csv", svg = root_ / "curve.svg";
+  const std::string args = "-folder " + folder.string () + " -method trivial,learned -cache " + root_.string () +
+                           " -csv " + csv.string () + " -curve " + curve.string () + " -svg " + svg.string ();
+  RunResult result = run (args);
+  ASSERT_EQ (result.status, 0) << result.errors;
+  // The test shapes p8 and p9 differ by a shift: centred, the trivial map is exact.
+  EXPECT_NE (result.output.find ("| poses | match | trivial | 2 | 0.00 | 0.0 | 0.00 |"), std::string::npos)
+      << result.output;
+  EXPECT_NE (result.output.find ("| poses | match | learned | 2 |"), std::string::npos) << result.output;
+  EXPECT_NE (result.output.find ("(0 read from the cache)"), std::string::npos) << result.output;
+  EXPECT_EQ (lineCount (csv), 1u + 2u * 2u);
+  EXPECT_EQ (lineCount (curve), 1u + 101u);
+  std::ifstream curve_in (curve);
+  std::string header, first;
+  std::getline (curve_in, header);
+  std::getline (curve_in, first);
+  EXPECT_EQ (header, "threshold,trivial,learned");
+  EXPECT_EQ (first.substr (0, first.find (',', first.find (',') + 1)), "0.000000,1.000000");
+  EXPECT_TRUE (fs::is_regular_file (svg));
+
+  // Again: the geodesic distances come from the cache, the numbers stay.
+  const auto read = [] (const fs::path& path) {
+    std::ifstream in (path);
+    std::stringstream text;
+    text << in.rdbuf ();
+    return text.str ();
+  };
+  const std::string first_csv = read (csv);
+  result = run (args);
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_EQ (read (csv), first_csv);
+  EXPECT_NE (result.output.find ("(2 read from the cache)"), std::string::npos) << result.output;
+
+  // The training split, three of its 56 pairs.
+  result = run ("-folder " + folder.string () + " -split train -pairs 3 -method trivial");
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("| poses train | match | trivial | 3 |"), std::string::npos) << result.output;
+}
+
+TEST_F (EvalAppTest, SymmetryAndZoomOutOnRemeshedData)
+{
+  const fs::path folder = writeRemeshed ();
+  const RunResult result =
+      run ("-folder " + folder.string () + " -task symmetry -method trivial -zoomout -zoomout_k0 6 -zoomout_k1 16");
+  ASSERT_EQ (result.status, 0) << result.errors;
+  // An ellipsoid's mirror image is itself: the trivial symmetry map is exact, before and after refinement.
+  EXPECT_NE (result.output.find ("| remeshed | symmetry | trivial | 1 | 0.00 | 0.0 | 0.00 |"), std::string::npos)
+      << result.output;
+  EXPECT_NE (result.output.find ("| remeshed | symmetry | trivial+zo | 1 | 0.00 |"), std::string::npos)
+      << result.output;
+}
+
+TEST_F (EvalAppTest, BadInputGetsOneLineAndFailure)
+{
+  const fs::path poses = writePoses ();
+  const std::string folder = " -folder " + poses.string ();
+  expectFailure ("-dataset faust_r -data " + (root_ / "nothing").string (), "does not exist");
+  expectFailure ("-dataset faust_x -data " + root_.string (), "unknown dataset 'faust_x'");
+  expectFailure (folder + " -method trivial,sift", "unknown method 'sift'");
+  expectFailure (folder + " -method trivial,", "comma-separated");
+  expectFailure (folder + " -task pose", "-task must be match or symmetry");
+  expectFailure (folder + " -task symmetry", "no symmetry ground truth");
+  expectFailure (folder + " -pairs -1", "must not be negative");
+  expectFailure (folder + " -split validation", "-split must be test or train");
+  expectFailure (folder + " -fpfh_radius 0", "must be positive");
+  expectFailure (folder + " -dataset faust_r", "either -folder or -dataset");
+  expectFailure (folder + " -method learned -model " + (poses / "off" / "p0.off").string (), "p0.off");
+  expectFailure (folder + " -zoomout_basis voxels", "-zoomout_basis must be mesh or cloud");
+  expectFailure (folder + " -bogus 1", "unknown option");
+  expectFailure (folder + " extra.off", "no file arguments");
+  expectFailure (folder + " -method trivial -csv " + (root_ / "no" / "such" / "dir.csv").string (), "no folder");
+  expectFailure (folder + " -method trivial -cache " + (poses / "off" / "p0.off").string (), "cache folder");
+  // A corrupt shape in the folder: named in the error.
+  std::ofstream (poses / "off" / "p9.off") << "OFF\n3 1 0\n0 0 0\n1 0 0\n";
+  expectFailure (folder + " -method trivial", "p9.off");
+}
+
+TEST_F (EvalAppTest, WithoutDataIsAClearError)
+{
+  const std::string unset = "env -u SYMMATCH_DATA ";
+  const int raw =
+      std::system ((unset + EVAL_APP + " -method trivial > /dev/null 2> " + (root_ / "e.txt").string ()).c_str ());
+  EXPECT_EQ (WEXITSTATUS (raw), 1);
+  std::ifstream in (root_ / "e.txt");
+  std::string line;
+  std::getline (in, line);
+  EXPECT_NE (line.find ("no data"), std::string::npos) << line;
+}
+
+TEST (EvalAppRealData, TrivialBaselineOnTwoFaustPairs)
+{
+  const char* environment = std::getenv ("SYMMATCH_DATA");
+  const std::string root = environment ? environment : SYMMATCH_TEST_DATA;
+  if (!fs::is_directory (fs::path (root) / "faust_r"))
+    GTEST_SKIP () << "no benchmark data at " << root << " (set SYMMATCH_DATA): skipped";
+  TemporaryDirectory directory ("test_eval_app_real");
+  const fs::path out = fs::path (directory.path ()) / "out.txt";
+  const int raw = std::system (
+      (std::string (EVAL_APP) + " -data " + root + " -method trivial -pairs 2 > " + out.string () + " 2>&1").c_str ());
+  std::ifstream in (out);
+  std::stringstream text;
+  text << in.rdbuf ();
+  ASSERT_EQ (WEXITSTATUS (raw), 0) << text.str ();
+  const std::string marker = "| faust_r | match | trivial | 2 | ";
+  const std::size_t at = text.str ().find (marker);
+  ASSERT_NE (at, std::string::npos) << text.str ();
+  // Centred nearest points land on the right body part often, but far from always.
+  const double mean = std::stod (text.str ().substr (at + marker.size ()));
+  EXPECT_GT (mean, 1.0);
+  EXPECT_LT (mean, 30.0);
+}
