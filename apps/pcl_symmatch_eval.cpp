@@ -428,9 +428,10 @@ main (int argc, char** argv)
     const Clock::time_point start = Clock::now ();
     GeodesicError measure;
     const std::string cache_path =
-        cache_dir.empty ()
-            ? ""
-            : (std::filesystem::path (cache_dir) / (dataset.name + "_" + target.name + ".geodesics")).string ();
+        cache_dir.empty () ? ""
+                           : (std::filesystem::path (cache_dir) /
+                              (dataset.name + "_" + target.name + (symmetry ? "_symmetry" : "") + ".geodesics"))
+                                 .string ();
     if (!measure.computeCached (target.vertices, target.triangles, truth_rows, cache_path, error)) {
       print_error ("shape %s: %s\n", target.name.c_str (), error.c_str ());
       return 1;

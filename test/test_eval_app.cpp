@@ -84,13 +84,17 @@ protected:
     return folder;
   }
 
-  /** \brief The poses again as remeshed data: rows in corres/, and the x mirror as symmetry. */
+  /** \brief Ellipsoids as remeshed data: rows in corres/ for the vertices with x > 0 only, and
+   * their x mirrors as symmetry, so that matching and symmetry measure from other vertices.
+   */
   fs::path
   writeRemeshed () const
   {
     const fs::path folder = root_ / "remeshed";
     std::string rows, symmetry;
     for (std::size_t i = 0; i < sphere_.size (); ++i) {
+      if (!(sphere_[i].x > 1e-4f))
+        continue;
       std::size_t mirror = 0;
       float best = 1e9f;
       for (std::size_t j = 0; j < sphere_.size (); ++j) {
@@ -105,9 +109,9 @@ protected:
       rows += std::to_string (i + 1) + "\n";
       symmetry += std::to_string (mirror + 1) + "\n";
     }
-    for (int s = 0; s < 5; ++s) {
+    for (int s = 0; s < 10; ++s) {
       const std::string name = "r" + std::to_string (s);
-      writeEllipsoid (folder / "off" / (name + ".off"), 0.6f + 0.05f * float (s), 1.0f, 0.4f, 0.0f);
+      writeEllipsoid (folder / "off" / (name + ".off"), 0.6f + 0.02f * float (s), 1.0f, 0.4f, 0.0f);
       fs::create_directories (folder / "corres");
       std::ofstream (folder / "corres" / (name + ".vts")) << rows;
       std::ofstream (folder / "corres" / (name + ".sym.vts")) << symmetry;
@@ -182,10 +186,18 @@ TEST_F (EvalAppTest, SymmetryAndZoomOutOnRemeshedData)
       run ("-folder " + folder.string () + " -task symmetry -method trivial -zoomout -zoomout_k0 6 -zoomout_k1 16");
   ASSERT_EQ (result.status, 0) << result.errors;
   // An ellipsoid's mirror image is itself: the trivial symmetry map is exact, before and after refinement.
-  EXPECT_NE (result.output.find ("| remeshed | symmetry | trivial | 1 | 0.00 | 0.0 | 0.00 |"), std::string::npos)
+  EXPECT_NE (result.output.find ("| remeshed | symmetry | trivial | 2 | 0.00 | 0.0 | 0.00 |"), std::string::npos)
       << result.output;
-  EXPECT_NE (result.output.find ("| remeshed | symmetry | trivial+zo | 1 | 0.00 |"), std::string::npos)
+  EXPECT_NE (result.output.find ("| remeshed | symmetry | trivial+zo | 2 | 0.00 |"), std::string::npos)
       << result.output;
+
+  // Matching and symmetry measure from other vertices: one cache holds both, neither evicts the other.
+  const std::string cache = " -method trivial -cache " + (root_ / "cache").string () + " -folder " + folder.string ();
+  ASSERT_EQ (run ("-task symmetry" + cache).status, 0);
+  ASSERT_EQ (run ("-task match" + cache).status, 0);
+  const RunResult again = run ("-task symmetry" + cache);
+  ASSERT_EQ (again.status, 0) << again.errors;
+  EXPECT_NE (again.output.find ("(2 read from the cache)"), std::string::npos) << again.output;
 }
 
 TEST_F (EvalAppTest, BadInputGetsOneLineAndFailure)
