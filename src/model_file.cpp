@@ -1,4 +1,5 @@
 #include <pcl/symmatch/atomic_file.h>
+#include <pcl/symmatch/byte_stream.h>
 #include <pcl/symmatch/checksum.h>
 #include <pcl/symmatch/model_file.h>
 
@@ -26,136 +27,6 @@ constexpr std::size_t kHeaderSizeOffset = 12;
 // Caps the architecture lists so that a corrupted header cannot describe absurd networks.
 constexpr std::uint32_t kMaxLayers = 64;
 constexpr std::uint32_t kMaxWidth = 65536;  // as PointNetConfig::isValid
-
-/** \brief Appends little-endian fields whatever the host byte order. */
-class Writer
-{
-public:
-  explicit Writer (std::size_t capacity) { bytes_.reserve (capacity); }
-
-  void
-  raw (const char* data, std::size_t size)
-  {
-    bytes_.append (data, size);
-  }
-
-  void
-  u32 (std::uint32_t value)
-  {
-    for (int i = 0; i < 4; ++i)
-      bytes_.push_back (static_cast<char> ((value >> (8 * i)) & 0xFFu));
-  }
-
-  void
-  u64 (std::uint64_t value)
-  {
-    for (int i = 0; i < 8; ++i)
-      bytes_.push_back (static_cast<char> ((value >> (8 * i)) & 0xFFu));
-  }
-
-  void
-  f32 (float value)
-  {
-    std::uint32_t bits;
-    std::memcpy (&bits, &value, sizeof bits);
-    u32 (bits);
-  }
-
-  void
-  patchU32 (std::size_t offset, std::uint32_t value)
-  {
-    for (int i = 0; i < 4; ++i)
-      bytes_[offset + i] = static_cast<char> ((value >> (8 * i)) & 0xFFu);
-  }
-
-  std::string&
-  bytes ()
-  {
-    return bytes_;
-  }
-
-private:
-  std::string bytes_;
-};
-
-std::uint32_t
-decodeU32 (const char* p)
-{
-  std::uint32_t value = 0;
-  for (int i = 0; i < 4; ++i)
-    value |= std::uint32_t (static_cast<unsigned char> (p[i])) << (8 * i);
-  return value;
-}
-
-std::uint64_t
-decodeU64 (const char* p)
-{
-  std::uint64_t value = 0;
-  for (int i = 0; i < 8; ++i)
-    value |= std::uint64_t (static_cast<unsigned char> (p[i])) << (8 * i);
-  return value;
-}
-
-float
-decodeF32 (const char* p)
-{
-  const std::uint32_t bits = decodeU32 (p);
-  float value;
-  std::memcpy (&value, &bits, sizeof value);
-  return value;
-}
-
-/** \brief Bounds-checked little-endian reads; a read past the end names the field. */
-class Reader
-{
-public:
-  Reader (const std::string& bytes, std::string& error) : bytes_ (bytes), error_ (error) {}
-
-  std::size_t
-  position () const
-  {
-    return position_;
-  }
-  std::size_t
-  remaining () const
-  {
-    return bytes_.size () - position_;
-  }
-
-  bool
-  skip (std::size_t size, const char* what)
-  {
-    if (remaining () < size) {
-      error_ = std::string ("truncated (the file ends inside the ") + what + ")";
-      return false;
-    }
-    position_ += size;
-    return true;
-  }
-
-  bool
-  u32 (std::uint32_t& value, const char* what)
-  {
-    if (!skip (4, what))
-      return false;
-    value = decodeU32 (bytes_.data () + position_ - 4);
-    return true;
-  }
-
-  bool
-  u64 (std::uint64_t& value, const char* what)
-  {
-    if (!skip (8, what))
-      return false;
-    value = decodeU64 (bytes_.data () + position_ - 8);
-    return true;
-  }
-
-private:
-  const std::string& bytes_;
-  std::string& error_;
-  std::size_t position_ = 0;
-};
 
 constexpr const char* kListNames[3] = {"per-point", "global", "head"};
 
@@ -262,7 +133,7 @@ checkContents (const PointNetConfig& config, const InputNormalization& normaliza
 
 /** \brief Reads a count followed by that many u32 widths. */
 bool
-readWidths (Reader& reader, const char* name, std::vector<std::uint32_t>& widths, std::string& error)
+readWidths (ByteReader& reader, const char* name, std::vector<std::uint32_t>& widths, std::string& error)
 {
   std::uint32_t count;
   if (!reader.u32 (count, (std::string (name) + " layer count").c_str ()))
@@ -298,7 +169,7 @@ decodeFloats (const std::string& bytes, std::size_t offset, std::size_t count)
 {
   std::vector<float> values (count);
   for (std::size_t i = 0; i < count; ++i)
-    values[i] = decodeF32 (bytes.data () + offset + 4 * i);
+    values[i] = ByteReader::decodeF32 (bytes.data () + offset + 4 * i);
   return values;
 }
 
@@ -312,7 +183,7 @@ serializeModel (const EmbeddingModel& model)
   const std::vector<float>& parameters = network.getParameters ();
   const std::vector<float>& buffers = network.getBuffers ();
   const std::size_t widths = config.point_widths.size () + config.global_widths.size () + config.head_widths.size ();
-  Writer writer (40 + 4 * widths + 20 + 4 * (parameters.size () + buffers.size ()));
+  ByteWriter writer (40 + 4 * widths + 20 + 4 * (parameters.size () + buffers.size ()));
   writer.raw (kMagic, sizeof kMagic);
   writer.u32 (kVersion);
   writer.u32 (0);  // header size, patched once the header is written
@@ -347,7 +218,7 @@ deserializeModel (const std::string& bytes, std::string& error)
     error = "not a pcl_symmatch model file";
     return nullptr;
   }
-  Reader reader (bytes, error);
+  ByteReader reader (bytes, error);
   std::uint32_t version, header_size;
   if (!reader.skip (sizeof kMagic, "magic") || !reader.u32 (version, "format version"))
     return nullptr;
