@@ -1,0 +1,70 @@
+#pragma once
+
+#include <pcl/symmatch/random.h>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief How the points of a training cloud are drawn from a shape's vertices. */
+enum class Subsampling
+{
+  RANDOM,         //!< uniformly at random (pcl::RandomSample)
+  FARTHEST_POINT  //!< farthest point sampling, spread evenly (pcl::FarthestPointSampling)
+};
+
+/** \brief "random" or "farthest"; false (out unchanged) for another name. */
+bool
+parseSubsampling (const std::string& name, Subsampling& out);
+const char*
+subsamplingName (Subsampling s);
+
+/** \brief How training clouds are drawn and perturbed, so that the model learns to cope with
+ * what it meets at test time (noisy scans such as FAUST-N, stray points, unaligned bodies).
+ */
+struct AugmentationOptions
+{
+  Subsampling subsampling = Subsampling::RANDOM;
+  /** \brief Gaussian noise sigma per coordinate, as a fraction of the cloud's height (its y
+   * extent); FAUST-N is 0.0059.
+   */
+  double noise = 0.0;
+  /** \brief Fraction of the points replaced by uniform samples in the cloud's bounding box. */
+  double outliers = 0.0;
+  /** \brief Largest |angle| (radians) of a random rotation about the up axis y, through the
+   * centroid.
+   */
+  double rotation = 0.0;
+};
+
+/** \brief False with a one-line reason unless noise >= 0, 0 <= outliers < 1 and
+ * rotation >= 0, all finite.
+ */
+bool
+checkAugmentation (const AugmentationOptions& options, std::string& error);
+
+/** \brief count indices of distinct points of cloud, drawn with pcl::RandomSample (ascending)
+ * or pcl::FarthestPointSampling (in the order picked), seeded from random. count >= the
+ * cloud's size gives all indices in order, count <= 0 none.
+ *
+ * pcl::RandomSample draws from std::rand, whose state is global: for reproducible samples,
+ * do not run RANDOM subsampling in several threads at once.
+ */
+std::vector<int>
+subsample (const pcl::PointCloud<pcl::PointXYZ>& cloud, int count, Subsampling method, Random& random);
+
+/** \brief Applies noise, then outliers, then rotation (each only when its strength is
+ * non-zero, so a zero strength draws nothing from random), in place. Extents and centroid are
+ * those of the finite points; non-finite points stay as they are. Options that fail
+ * checkAugmentation leave the cloud unchanged.
+ */
+void
+augment (pcl::PointCloud<pcl::PointXYZ>& cloud, const AugmentationOptions& options, Random& random);
+
+}  // namespace symmatch
+}  // namespace pcl

@@ -1,0 +1,148 @@
+#include <pcl/symmatch/augmentation.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/filters/farthest_point_sampling.h>
+#include <pcl/filters/random_sample.h>
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace pcl {
+namespace symmatch {
+
+bool
+parseSubsampling (const std::string& name, Subsampling& out)
+{
+  if (name == "random")
+    out = Subsampling::RANDOM;
+  else if (name == "farthest")
+    out = Subsampling::FARTHEST_POINT;
+  else
+    return false;
+  return true;
+}
+
+const char*
+subsamplingName (Subsampling s)
+{
+  return s == Subsampling::FARTHEST_POINT ? "farthest" : "random";
+}
+
+bool
+checkAugmentation (const AugmentationOptions& options, std::string& error)
+{
+  if (!std::isfinite (options.noise) || options.noise < 0) {
+    error = "augmentation noise must be finite and >= 0, not " + std::to_string (options.noise);
+    return false;
+  }
+  if (!std::isfinite (options.outliers) || options.outliers < 0 || options.outliers >= 1) {
+    error = "augmentation outlier fraction must be in [0, 1), not " + std::to_string (options.outliers);
+    return false;
+  }
+  if (!std::isfinite (options.rotation) || options.rotation < 0) {
+    error = "augmentation rotation must be finite and >= 0, not " + std::to_string (options.rotation);
+    return false;
+  }
+  return true;
+}
+
+std::vector<int>
+subsample (const pcl::PointCloud<pcl::PointXYZ>& cloud, int count, Subsampling method, Random& random)
+{
+  const int n = int (cloud.size ());
+  if (count <= 0)
+    return {};
+  std::vector<int> indices;
+  if (count >= n) {
+    indices.resize (std::size_t (n));
+    std::iota (indices.begin (), indices.end (), 0);
+    return indices;
+  }
+  // The filters only read the cloud during this call, so they may borrow it without a copy.
+  const pcl::PointCloud<pcl::PointXYZ>::ConstPtr borrowed (&cloud, [] (const pcl::PointCloud<pcl::PointXYZ>*) {});
+  const unsigned int seed = static_cast<unsigned int> (random.next () >> 32);
+  if (method == Subsampling::FARTHEST_POINT) {
+    pcl::FarthestPointSampling<pcl::PointXYZ> filter;
+    filter.setInputCloud (borrowed);
+    filter.setSample (std::size_t (count));
+    filter.setSeed (seed);
+    filter.filter (indices);
+  }
+  else {
+    pcl::RandomSample<pcl::PointXYZ> filter;
+    filter.setInputCloud (borrowed);
+    filter.setSample (static_cast<unsigned int> (count));
+    filter.setSeed (seed);
+    filter.filter (indices);
+  }
+  return indices;
+}
+
+namespace {
+
+/** Bounding box and centroid of the finite points; false when there are none. */
+bool
+finiteExtent (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::Vector3f& low, Eigen::Vector3f& high,
+              Eigen::Vector3d& centroid)
+{
+  low.setConstant (std::numeric_limits<float>::max ());
+  high.setConstant (std::numeric_limits<float>::lowest ());
+  centroid.setZero ();
+  std::size_t finite = 0;
+  for (const auto& point : cloud)
+    if (pcl::isFinite (point)) {
+      low = low.cwiseMin (point.getVector3fMap ());
+      high = high.cwiseMax (point.getVector3fMap ());
+      centroid += point.getVector3fMap ().cast<double> ();
+      ++finite;
+    }
+  if (finite == 0)
+    return false;
+  centroid /= double (finite);
+  return true;
+}
+
+}  // namespace
+
+void
+augment (pcl::PointCloud<pcl::PointXYZ>& cloud, const AugmentationOptions& options, Random& random)
+{
+  std::string error;
+  if (!checkAugmentation (options, error))
+    return;
+  Eigen::Vector3f low, high;
+  Eigen::Vector3d centroid;
+  if (options.noise > 0 && finiteExtent (cloud, low, high, centroid)) {
+    const double sigma = options.noise * double (high.y () - low.y ());
+    // One fixed order (point by point, x y z) keeps the stream reproducible, as addGaussianNoise.
+    for (auto& point : cloud)
+      if (pcl::isFinite (point)) {
+        point.x = float (point.x + sigma * random.normal ());
+        point.y = float (point.y + sigma * random.normal ());
+        point.z = float (point.z + sigma * random.normal ());
+      }
+  }
+  if (options.outliers > 0 && finiteExtent (cloud, low, high, centroid)) {
+    const int n = int (cloud.size ());
+    const int count = int (std::lround (options.outliers * n));
+    for (const int i : random.sampleWithoutReplacement (n, count))
+      for (int axis = 0; axis < 3; ++axis)
+        cloud[i].data[axis] = float (random.uniform (low[axis], high[axis]));
+  }
+  if (options.rotation > 0 && finiteExtent (cloud, low, high, centroid)) {
+    const double angle = random.uniform (-options.rotation, options.rotation);
+    const double c = std::cos (angle), s = std::sin (angle);
+    for (auto& point : cloud)
+      if (pcl::isFinite (point)) {
+        const double dx = point.x - centroid.x (), dz = point.z - centroid.z ();
+        point.x = float (centroid.x () + c * dx + s * dz);
+        point.z = float (centroid.z () - s * dx + c * dz);
+      }
+  }
+}
+
+}  // namespace symmatch
+}  // namespace pcl

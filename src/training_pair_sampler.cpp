@@ -1,0 +1,151 @@
+#include <pcl/symmatch/training_pair_sampler.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/kdtree/kdtree_flann.h>
+
+namespace pcl {
+namespace symmatch {
+
+namespace {
+
+/** The reason why shape cannot give a pair (empty when it can). */
+std::string
+shapeProblem (const TrainingShape& shape, int points, bool with_symmetry)
+{
+  const std::string where = "shape '" + shape.name + "': ";
+  const int n = int (shape.vertices.size ());
+  if (n < points)
+    return where + std::to_string (n) + " vertices, fewer than the " + std::to_string (points) + " points asked for";
+  if (shape.row_of_vertex.size () != shape.vertices.size ())
+    return where + std::to_string (shape.row_of_vertex.size ()) + " rows of vertices for " + std::to_string (n) +
+           " vertices";
+  const int rows = int (shape.row_vertex.size ());
+  for (int v = 0; v < n; ++v) {
+    if (!pcl::isFinite (shape.vertices[v]))
+      return where + "vertex " + std::to_string (v) + " is not finite";
+    if (shape.row_of_vertex[v] < 0 || shape.row_of_vertex[v] >= rows)
+      return where + "vertex " + std::to_string (v) + " has row " + std::to_string (shape.row_of_vertex[v]) + " of " +
+             std::to_string (rows);
+  }
+  for (int r = 0; r < rows; ++r)
+    if (shape.row_vertex[r] < 0 || shape.row_vertex[r] >= n)
+      return where + "row " + std::to_string (r) + " names vertex " + std::to_string (shape.row_vertex[r]) + " of " +
+             std::to_string (n);
+  if (!with_symmetry)
+    return {};
+  if (shape.symmetric_vertex.size () != shape.vertices.size ())
+    return where + "symmetry asked for, but the shape has no symmetric vertices";
+  for (int v = 0; v < n; ++v)
+    if (shape.symmetric_vertex[v] < 0 || shape.symmetric_vertex[v] >= n)
+      return where + "vertex " + std::to_string (v) + " has symmetric vertex " +
+             std::to_string (shape.symmetric_vertex[v]) + " of " + std::to_string (n);
+  return {};
+}
+
+/** The sampled points of a shape, clean, and the sampled point nearest to any vertex: the
+ * vertex itself when it is sampled (most lookups, as most vertices are), else a kd-tree's
+ * answer, kept since many-to-one rows ask for one vertex several times.
+ */
+class SampledPoints
+{
+public:
+  SampledPoints (const TrainingShape& shape, const std::vector<int>& sample)
+  : shape_ (shape), points_ (new pcl::PointCloud<pcl::PointXYZ>), nearest_ (shape.vertices.size (), -1)
+  {
+    points_->reserve (sample.size ());
+    for (std::size_t k = 0; k < sample.size (); ++k) {
+      points_->push_back (shape.vertices[sample[k]]);
+      nearest_[sample[k]] = int (k);
+    }
+    tree_.setInputCloud (points_);
+  }
+
+  /** The index in the sample of the sampled point nearest to vertex v of the shape. */
+  int
+  nearest (int v)
+  {
+    if (nearest_[v] < 0) {
+      tree_.nearestKSearch (shape_.vertices[v], 1, found_, squared_);
+      nearest_[v] = found_.front ();
+    }
+    return nearest_[v];
+  }
+
+  const pcl::PointCloud<pcl::PointXYZ>&
+  points () const
+  {
+    return *points_;
+  }
+
+private:
+  const TrainingShape& shape_;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr points_;
+  std::vector<int> nearest_;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree_;
+  std::vector<int> found_;
+  std::vector<float> squared_;
+};
+
+/** Augments a copy of the clean sampled points and normalises it as the model's input. */
+bool
+networkInput (const pcl::PointCloud<pcl::PointXYZ>& clean, const AugmentationOptions& augmentation,
+              const InputNormalization& normalization, Random& random, MatrixT<float>& out)
+{
+  pcl::PointCloud<pcl::PointXYZ> cloud = clean;
+  augment (cloud, augmentation, random);
+  Eigen::MatrixXf points (Eigen::Index (cloud.size ()), 3);
+  for (std::size_t k = 0; k < cloud.size (); ++k)
+    points.row (Eigen::Index (k)) = cloud[k].getVector3fMap ().transpose ();
+  return normalization.apply (points, out);
+}
+
+}  // namespace
+
+bool
+makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, const AugmentationOptions& augmentation,
+                  const InputNormalization& normalization, bool with_symmetry, Random& random,
+                  TrainingPair<float>& pair, std::string& error)
+{
+  if (points < 1) {
+    error = "a training pair needs at least 1 point per cloud, not " + std::to_string (points);
+    return false;
+  }
+  if (!checkAugmentation (augmentation, error) || !normalization.isValid (error))
+    return false;
+  for (const TrainingShape* shape : {&x, &y}) {
+    error = shapeProblem (*shape, points, with_symmetry);
+    if (!error.empty ())
+      return false;
+  }
+  if (x.row_vertex.size () != y.row_vertex.size ()) {
+    error = "shapes '" + x.name + "' and '" + y.name + "' have different row counts (" +
+            std::to_string (x.row_vertex.size ()) + ", " + std::to_string (y.row_vertex.size ()) + ")";
+    return false;
+  }
+
+  const std::vector<int> sx = subsample (x.vertices, points, augmentation.subsampling, random);
+  const std::vector<int> sy = subsample (y.vertices, points, augmentation.subsampling, random);
+  SampledPoints sampled_x (x, sx), sampled_y (y, sy);
+  TrainingPair<float> result;
+  result.map_xy.resize (sx.size ());
+  for (std::size_t k = 0; k < sx.size (); ++k)
+    result.map_xy[k] = sampled_y.nearest (correspondingVertex (x, y, sx[k]));
+  if (with_symmetry) {
+    result.sym_x.resize (sx.size ());
+    result.sym_y.resize (sy.size ());
+    for (std::size_t k = 0; k < sx.size (); ++k)
+      result.sym_x[k] = sampled_x.nearest (x.symmetric_vertex[sx[k]]);
+    for (std::size_t k = 0; k < sy.size (); ++k)
+      result.sym_y[k] = sampled_y.nearest (y.symmetric_vertex[sy[k]]);
+  }
+  if (!networkInput (sampled_x.points (), augmentation, normalization, random, result.x) ||
+      !networkInput (sampled_y.points (), augmentation, normalization, random, result.y)) {
+    error = "shapes '" + x.name + "', '" + y.name + "': a sampled cloud could not be normalised (all points coincide)";
+    return false;
+  }
+  pair = std::move (result);
+  return true;
+}
+
+}  // namespace symmatch
+}  // namespace pcl
