@@ -1,7 +1,8 @@
 // pcl_symmatch_eval, run as a user runs it, on small datasets written by the tests (and on
 // the real benchmark when ../shared/data is present).
+#include "program_runner.h"
 #include "temporary_directory.h"
-#include "test_meshes.h"
+#include "test_datasets.h"
 
 #include <gtest/gtest.h>
 
@@ -11,18 +12,13 @@
 #include <sstream>
 #include <sys/wait.h>
 
+namespace test = pcl::symmatch::test;
 using pcl::symmatch::test::Cloud;
 using pcl::symmatch::test::TemporaryDirectory;
 using pcl::symmatch::test::Triangles;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct RunResult
-{
-  int status;
-  std::string output, errors;
-};
 
 class EvalAppTest : public ::testing::Test
 {
@@ -32,91 +28,31 @@ protected:
   {
     root_ = directory_.path ();
     ASSERT_FALSE (root_.empty ());
-    pcl::symmatch::test::icosphere (2, sphere_, triangles_);
+    test::icosphere (2, sphere_, triangles_);
   }
 
-  RunResult
+  test::RunResult
   run (const std::string& args) const
   {
-    const fs::path out = root_ / "stdout.txt", err = root_ / "stderr.txt";
-    const int raw =
-        std::system ((std::string (EVAL_APP) + " " + args + " > " + out.string () + " 2> " + err.string ()).c_str ());
-    const auto read = [] (const fs::path& path) {
-      std::ifstream in (path);
-      std::stringstream text;
-      text << in.rdbuf ();
-      return text.str ();
-    };
-    return {WIFEXITED (raw) ? WEXITSTATUS (raw) : 128 + WTERMSIG (raw), read (out), read (err)};
+    return test::runProgram (EVAL_APP, args, root_.string ());
   }
 
   void
   expectFailure (const std::string& args, const std::string& reason) const
   {
-    const RunResult result = run (args);
-    EXPECT_NE (result.status, 0) << args;
-    EXPECT_LT (result.status, 128) << "killed by a signal: " << args;
-    EXPECT_EQ (std::count (result.errors.begin (), result.errors.end (), '\n'), 1) << result.errors;
-    EXPECT_NE (result.errors.find (reason), std::string::npos) << result.errors;
+    test::expectOneLineFailure (run (args), reason, args);
   }
 
-  /** \brief An ellipsoid with semi-axes (a, b, c), shifted along z: mirror-symmetric in x. */
-  void
-  writeEllipsoid (const fs::path& path, float a, float b, float c, float shift) const
-  {
-    fs::create_directories (path.parent_path ());
-    std::ofstream out (path);
-    out << "OFF\n" << sphere_.size () << " " << triangles_.size () << " 0\n";
-    for (const pcl::PointXYZ& p : sphere_)
-      out << a * p.x << " " << b * p.y << " " << c * p.z + shift << "\n";
-    for (const Eigen::Vector3i& t : triangles_)
-      out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
-  }
-
-  /** \brief Ten ellipsoids in one vertex order; the two test shapes differ by a shift only. */
   fs::path
   writePoses () const
   {
-    const fs::path folder = root_ / "poses";
-    for (int s = 0; s < 10; ++s)
-      writeEllipsoid (folder / "off" / ("p" + std::to_string (s) + ".off"), 0.6f + 0.02f * float (std::min (s, 8)),
-                      1.0f, 0.4f, s == 9 ? 0.5f : 0.0f);
-    return folder;
+    return test::writePoses (root_, sphere_, triangles_);
   }
 
-  /** \brief Ellipsoids as remeshed data: rows in corres/ for the vertices with x > 0 only, and
-   * their x mirrors as symmetry, so that matching and symmetry measure from other vertices.
-   */
   fs::path
   writeRemeshed () const
   {
-    const fs::path folder = root_ / "remeshed";
-    std::string rows, symmetry;
-    for (std::size_t i = 0; i < sphere_.size (); ++i) {
-      if (!(sphere_[i].x > 1e-4f))
-        continue;
-      std::size_t mirror = 0;
-      float best = 1e9f;
-      for (std::size_t j = 0; j < sphere_.size (); ++j) {
-        const float d =
-            Eigen::Vector3f (sphere_[i].x + sphere_[j].x, sphere_[i].y - sphere_[j].y, sphere_[i].z - sphere_[j].z)
-                .squaredNorm ();
-        if (d < best) {
-          best = d;
-          mirror = j;
-        }
-      }
-      rows += std::to_string (i + 1) + "\n";
-      symmetry += std::to_string (mirror + 1) + "\n";
-    }
-    for (int s = 0; s < 10; ++s) {
-      const std::string name = "r" + std::to_string (s);
-      writeEllipsoid (folder / "off" / (name + ".off"), 0.6f + 0.02f * float (s), 1.0f, 0.4f, 0.0f);
-      fs::create_directories (folder / "corres");
-      std::ofstream (folder / "corres" / (name + ".vts")) << rows;
-      std::ofstream (folder / "corres" / (name + ".sym.vts")) << symmetry;
-    }
-    return folder;
+    return test::writeRemeshed (root_, sphere_, triangles_);
   }
 
   TemporaryDirectory directory_{"test_eval_app"};
@@ -143,7 +79,7 @@ TEST_F (EvalAppTest, TableCsvCurvesAndPlotForSeveralMethods)
   const fs::path csv = root_ / "pairs.csv", curve = root_ / "curve.csv", svg = root_ / "curve.svg";
   const std::string args = "-folder " + folder.string () + " -method trivial,learned -cache " + root_.string () +
                            " -csv " + csv.string () + " -curve " + curve.string () + " -svg " + svg.string ();
-  RunResult result = run (args);
+  test::RunResult result = run (args);
   ASSERT_EQ (result.status, 0) << result.errors;
   // The test shapes p8 and p9 differ by a shift: centred, the trivial map is exact.
   EXPECT_NE (result.output.find ("| poses | match | trivial | 2 | 0.00 | 0.0 | 0.00 |"), std::string::npos)
@@ -161,16 +97,10 @@ TEST_F (EvalAppTest, TableCsvCurvesAndPlotForSeveralMethods)
   EXPECT_TRUE (fs::is_regular_file (svg));
 
   // Again: the geodesic distances come from the cache, the numbers stay.
-  const auto read = [] (const fs::path& path) {
-    std::ifstream in (path);
-    std::stringstream text;
-    text << in.rdbuf ();
-    return text.str ();
-  };
-  const std::string first_csv = read (csv);
+  const std::string first_csv = test::readFile (csv.string ());
   result = run (args);
   ASSERT_EQ (result.status, 0) << result.errors;
-  EXPECT_EQ (read (csv), first_csv);
+  EXPECT_EQ (test::readFile (csv.string ()), first_csv);
   EXPECT_NE (result.output.find ("(2 read from the cache)"), std::string::npos) << result.output;
 
   // The training split, three of its 56 pairs.
@@ -182,7 +112,7 @@ TEST_F (EvalAppTest, TableCsvCurvesAndPlotForSeveralMethods)
 TEST_F (EvalAppTest, SymmetryAndZoomOutOnRemeshedData)
 {
   const fs::path folder = writeRemeshed ();
-  const RunResult result =
+  const test::RunResult result =
       run ("-folder " + folder.string () + " -task symmetry -method trivial -zoomout -zoomout_k0 6 -zoomout_k1 16");
   ASSERT_EQ (result.status, 0) << result.errors;
   // An ellipsoid's mirror image is itself: the trivial symmetry map is exact, before and after refinement.
@@ -195,7 +125,7 @@ TEST_F (EvalAppTest, SymmetryAndZoomOutOnRemeshedData)
   const std::string cache = " -method trivial -cache " + (root_ / "cache").string () + " -folder " + folder.string ();
   ASSERT_EQ (run ("-task symmetry" + cache).status, 0);
   ASSERT_EQ (run ("-task match" + cache).status, 0);
-  const RunResult again = run ("-task symmetry" + cache);
+  const test::RunResult again = run ("-task symmetry" + cache);
   ASSERT_EQ (again.status, 0) << again.errors;
   EXPECT_NE (again.output.find ("(2 read from the cache)"), std::string::npos) << again.output;
 }

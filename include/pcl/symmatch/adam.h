@@ -65,8 +65,18 @@ public:
   {
     return m_;
   }
+  const std::vector<Scalar>&
+  getFirstMoment () const
+  {
+    return m_;
+  }
   std::vector<Scalar>&
   getSecondMoment ()
+  {
+    return v_;
+  }
+  const std::vector<Scalar>&
+  getSecondMoment () const
   {
     return v_;
   }

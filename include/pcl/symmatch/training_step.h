@@ -96,6 +96,11 @@ public:
   {
     return random_;
   }
+  const Random&
+  getRandom () const
+  {
+    return random_;
+  }
 
 private:
   bool

@@ -1,0 +1,430 @@
+// Trains the embedding network on a benchmark's training shapes (or your own), with
+// validation, the best model kept, checkpoints and exact resume (doc/training.md).
+#include "progress_bar.h"
+
+#include <pcl/symmatch/atomic_file.h>
+#include <pcl/symmatch/checkpoint.h>
+#include <pcl/symmatch/command_line.h>
+#include <pcl/symmatch/dataset.h>
+#include <pcl/symmatch/model_file.h>
+#include <pcl/symmatch/svg_plot.h>
+#include <pcl/symmatch/trainer.h>
+#include <pcl/symmatch/validation.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/console/time.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace pcl::console;
+using namespace pcl::symmatch;
+
+namespace {
+
+std::atomic<int> stop_signal{0};
+
+extern "C" void
+onSignal (int signal)
+{
+  stop_signal = signal;
+}
+
+void
+printUsage (const char* program)
+{
+  print_info ("Usage: %s [options] <output.model>\n"
+              "Trains the embedding network on the training shapes of a benchmark and writes the model\n"
+              "with the lowest validation error.\n"
+              "  -data DIR             folder holding faust_r/, faust_a/, scape_a/ (default: $SYMMATCH_DATA)\n"
+              "  -dataset NAME         faust_r (default), faust_a or scape_a\n"
+              "  -folder DIR           instead of -data/-dataset: your own data (doc/evaluation.md)\n"
+              "  -objective O          sup (default), unsup, nn or nn_nnsym\n"
+              "  -gamma F              weight of the second term (default: 1 for sup and nn_nnsym, 0.2 for unsup)\n"
+              "  -tau F                soft-map temperature (default 0.3)\n"
+              "  -k N                  embedding size (default 20)\n"
+              "  -lr F                 Adam learning rate (default 1e-4)\n"
+              "  -pairs N              pairs per iteration (default 8)\n"
+              "  -points N             points per cloud (default 3000)\n"
+              "  -iterations N         iterations (default 10000)\n"
+              "  -minutes F            stop after this much wall time, as if the iterations were done\n"
+              "  -comm_rows N          rows of the unsupervised commutativity estimator (default 256)\n"
+              "  -subsampling S        random (default) or farthest: how the points of a cloud are drawn\n"
+              "  -noise F              Gaussian noise sigma as a fraction of the height (default 0: off)\n"
+              "  -outliers F           fraction of points replaced by uniform ones in the box (default 0)\n"
+              "  -rotation F           largest random rotation about the up axis, radians (default 0)\n"
+              "  -validation_shapes N  the last N training shapes are held out for validation (default 8)\n"
+              "  -validation_pairs N   validation pairs (default 20)\n"
+              "  -validation_rows N    ground-truth rows measured per pair (default 1000)\n"
+              "  -validate_every N     iterations between validations (default 250)\n"
+              "  -checkpoint FILE      checkpoint (default: <output>.checkpoint)\n"
+              "  -checkpoint_every N   iterations between checkpoints (default 100)\n"
+              "  -resume               continue the run of the checkpoint\n"
+              "  -log FILE             CSV log (default: <output>.csv)\n"
+              "  -plot PREFIX          loss and validation curves as PREFIX_loss.svg, PREFIX_validation.svg\n"
+              "                        (default: <output> without .model)\n"
+              "  -seed N               seed of initialisation and sampling (default 1)\n"
+              "  -threads N            threads (default: all cores)\n"
+              "  -h                    this help\n"
+              "SIGINT or SIGTERM writes a checkpoint and the best model, then stops; -resume continues.\n",
+              program);
+}
+
+/** \brief A whole number option; false with a one-line error when below minimum. */
+bool
+readCount (int argc, char** argv, const char* name, int minimum, int& value)
+{
+  parse_argument (argc, argv, name, value);
+  if (value < minimum) {
+    print_error ("%s must be at least %d\n", name, minimum);
+    return false;
+  }
+  return true;
+}
+
+struct LogRow
+{
+  std::uint64_t iteration;
+  double loss, nn, regularizer, validation, seconds;
+};
+
+std::string
+logText (const std::vector<LogRow>& rows)
+{
+  std::string text = "iteration,loss,nn,regularizer,validation,seconds\n";
+  char line[256];
+  for (const LogRow& row : rows) {
+    std::snprintf (line, sizeof line, "%llu,%.6g,%.6g,%.6g,%.6g,%.1f\n", (unsigned long long)row.iteration, row.loss,
+                   row.nn, row.regularizer, row.validation, row.seconds);
+    text += line;
+  }
+  return text;
+}
+
+/** \brief The rows of a log written by an earlier part of this run, up to iteration. */
+std::vector<LogRow>
+readLog (const std::string& path, std::uint64_t iteration)
+{
+  std::vector<LogRow> rows;
+  std::ifstream in (path);
+  std::string line;
+  std::getline (in, line);  // header
+  while (std::getline (in, line)) {
+    LogRow row;
+    unsigned long long it;
+    if (std::sscanf (line.c_str (), "%llu,%lf,%lf,%lf,%lf,%lf", &it, &row.loss, &row.nn, &row.regularizer,
+                     &row.validation, &row.seconds) == 6 &&
+        it <= iteration) {
+      row.iteration = it;
+      rows.push_back (row);
+    }
+  }
+  return rows;
+}
+
+bool
+writeText (const std::string& path, const std::string& text)
+{
+  std::string error;
+  if (replaceFile (
+          path, [&] (int fd, const std::string& temp, std::string& e) { return writeAll (fd, text, temp, e); }, error))
+    return true;
+  print_error ("%s\n", error.c_str ());
+  return false;
+}
+
+bool
+writePlots (const std::string& prefix, const std::vector<LogRow>& rows)
+{
+  std::vector<double> iterations, losses, validation_iterations, validations;
+  for (const LogRow& row : rows) {
+    iterations.push_back (double (row.iteration));
+    losses.push_back (row.loss);
+    if (std::isfinite (row.validation)) {
+      validation_iterations.push_back (double (row.iteration));
+      validations.push_back (100.0 * row.validation);
+    }
+  }
+  SvgPlot loss ("training loss", "iteration", "mean batch loss");
+  loss.addCurve ("loss", iterations, losses);
+  SvgPlot validation ("validation", "iteration", "mean geodesic error x100");
+  validation.addCurve ("validation", validation_iterations, validations);
+  std::string error;
+  if (loss.save (prefix + "_loss.svg", error) && validation.save (prefix + "_validation.svg", error))
+    return true;
+  print_error ("%s\n", error.c_str ());
+  return false;
+}
+
+}  // namespace
+
+int
+main (int argc, char** argv)
+{
+  if (find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help")) {
+    printUsage (argv[0]);
+    return 0;
+  }
+  std::vector<std::string> files;
+  std::string error;
+  if (!checkCommandLine (argc, argv,
+                         {"-data",
+                          "-dataset",
+                          "-folder",
+                          "-objective",
+                          "-gamma",
+                          "-tau",
+                          "-k",
+                          "-lr",
+                          "-pairs",
+                          "-points",
+                          "-iterations",
+                          "-minutes",
+                          "-comm_rows",
+                          "-subsampling",
+                          "-noise",
+                          "-outliers",
+                          "-rotation",
+                          "-validation_shapes",
+                          "-validation_pairs",
+                          "-validation_rows",
+                          "-validate_every",
+                          "-checkpoint",
+                          "-checkpoint_every",
+                          "-log",
+                          "-plot",
+                          "-seed",
+                          "-threads"},
+                         {"-resume"}, files, error)) {
+    print_error ("%s\n", error.c_str ());
+    return 1;
+  }
+  if (files.size () != 1) {
+    print_error ("expected one output model path, got %zu file arguments (-h for help)\n", files.size ());
+    return 1;
+  }
+  const std::string output = files[0];
+  const std::string stem = output.size () > 6 && output.compare (output.size () - 6, 6, ".model") == 0
+                               ? output.substr (0, output.size () - 6)
+                               : output;
+  std::string data_root, dataset_name = "faust_r", folder, objective = "sup", subsampling = "random";
+  std::string checkpoint_path = stem + ".checkpoint", log_path = stem + ".csv", plot_prefix = stem;
+  if (const char* environment = std::getenv ("SYMMATCH_DATA"))
+    data_root = environment;
+  parse_argument (argc, argv, "-data", data_root);
+  parse_argument (argc, argv, "-dataset", dataset_name);
+  parse_argument (argc, argv, "-folder", folder);
+  parse_argument (argc, argv, "-objective", objective);
+  parse_argument (argc, argv, "-subsampling", subsampling);
+  parse_argument (argc, argv, "-checkpoint", checkpoint_path);
+  parse_argument (argc, argv, "-log", log_path);
+  parse_argument (argc, argv, "-plot", plot_prefix);
+
+  TrainerOptions options;
+  if (!parseObjective (objective, options.loss.objective)) {
+    print_error ("unknown objective '%s' (sup, unsup, nn or nn_nnsym)\n", objective.c_str ());
+    return 1;
+  }
+  if (!parseSubsampling (subsampling, options.augmentation.subsampling)) {
+    print_error ("unknown subsampling '%s' (random or farthest)\n", subsampling.c_str ());
+    return 1;
+  }
+  options.loss.gamma = defaultGamma (options.loss.objective);
+  parse_argument (argc, argv, "-gamma", options.loss.gamma);
+  parse_argument (argc, argv, "-tau", options.loss.tau);
+  parse_argument (argc, argv, "-lr", options.learning_rate);
+  parse_argument (argc, argv, "-noise", options.augmentation.noise);
+  parse_argument (argc, argv, "-outliers", options.augmentation.outliers);
+  parse_argument (argc, argv, "-rotation", options.augmentation.rotation);
+  int k = 20, iterations = 10000, comm_rows = 256, validation_shapes = 8, validation_pairs = 20, validation_rows = 1000,
+      validate_every = 250, checkpoint_every = 100, seed = 1, threads = 0;
+  double minutes = 0.0;
+  parse_argument (argc, argv, "-minutes", minutes);
+  if (!readCount (argc, argv, "-k", 1, k) || !readCount (argc, argv, "-pairs", 1, options.pairs) ||
+      !readCount (argc, argv, "-points", 2, options.points) || !readCount (argc, argv, "-iterations", 1, iterations) ||
+      !readCount (argc, argv, "-comm_rows", 1, comm_rows) ||
+      !readCount (argc, argv, "-validation_shapes", 2, validation_shapes) ||
+      !readCount (argc, argv, "-validation_pairs", 1, validation_pairs) ||
+      !readCount (argc, argv, "-validation_rows", 1, validation_rows) ||
+      !readCount (argc, argv, "-validate_every", 1, validate_every) ||
+      !readCount (argc, argv, "-checkpoint_every", 1, checkpoint_every) || !readCount (argc, argv, "-seed", 0, seed) ||
+      !readCount (argc, argv, "-threads", 0, threads))
+    return 1;
+  if (!(minutes >= 0)) {
+    print_error ("-minutes must not be negative\n");
+    return 1;
+  }
+  options.loss.comm_rows = comm_rows;
+  options.seed = std::uint64_t (seed);
+  options.threads = threads;
+  if (!options.check (error)) {
+    print_error ("%s\n", error.c_str ());
+    return 1;
+  }
+  // Outputs that cannot be written are found now, not after hours of training.
+  for (const std::string& path : {output, checkpoint_path, log_path, plot_prefix + "_loss.svg"}) {
+    const std::filesystem::path parent = std::filesystem::path (path).parent_path ();
+    std::error_code code;
+    if (!parent.empty () && !std::filesystem::is_directory (parent, code)) {
+      print_error ("cannot write %s: no folder %s\n", path.c_str (), parent.c_str ());
+      return 1;
+    }
+  }
+  const bool resume = find_switch (argc, argv, "-resume");
+  std::error_code code;
+  if (!resume && std::filesystem::exists (checkpoint_path, code)) {
+    print_error ("%s exists: continue that run with -resume, or remove it to start again\n", checkpoint_path.c_str ());
+    return 1;
+  }
+
+  // The data: training shapes, and the last ones of the split held out for validation.
+  DatasetDescription dataset;
+  if (!folder.empty ()     ? !describeDatasetFolder (folder, dataset, error)
+      : data_root.empty () ? (error = "no data: give -data DIR or set SYMMATCH_DATA", true)
+                           : !describeDataset (data_root, dataset_name, dataset, error)) {
+    print_error ("%s\n", error.c_str ());
+    return 1;
+  }
+  if (dataset.train.size () < std::size_t (validation_shapes) + 2) {
+    print_error ("%s has %zu training shapes: too few to hold out %d for validation\n", dataset.name.c_str (),
+                 dataset.train.size (), validation_shapes);
+    return 1;
+  }
+  pcl::console::TicToc timer;
+  timer.tic ();
+  std::vector<TrainingShape> training;
+  std::vector<DatasetShape> held_out;
+  double rms_sum = 0.0;
+  for (std::size_t i = 0; i < dataset.train.size (); ++i) {
+    DatasetShape shape;
+    if (!loadDatasetShape (dataset, dataset.train[i], shape, error)) {
+      print_error ("%s\n", error.c_str ());
+      return 1;
+    }
+    if (i + std::size_t (validation_shapes) >= dataset.train.size ()) {
+      held_out.push_back (std::move (shape));
+      continue;
+    }
+    TrainingShape prepared;
+    if (!makeTrainingShape (shape, prepared, error)) {
+      print_error ("%s: %s\n", shape.name.c_str (), error.c_str ());
+      return 1;
+    }
+    const Eigen::MatrixXf points = shape.vertices.getMatrixXfMap (3, 4, 0).transpose ();
+    rms_sum += std::sqrt ((points.rowwise () - points.colwise ().mean ()).squaredNorm () / double (points.rows ()));
+    training.push_back (std::move (prepared));
+  }
+  // The network sees every cloud at the training shapes' mean scale (input_normalization.h).
+  InputNormalization normalization;
+  normalization.target_rms = float (rms_sum / double (training.size ()));
+  PointNetConfig config;
+  config.embedding_size = k;
+  Trainer trainer (options, config, normalization);
+  if (!trainer.setShapes (std::move (training), error)) {
+    print_error ("%s\n", error.c_str ());
+    return 1;
+  }
+  Validation validation;
+  if (!validation.setShapes (std::move (held_out), std::size_t (validation_pairs), std::size_t (validation_rows),
+                             options.seed + 3, error)) {
+    print_error ("%s\n", error.c_str ());
+    return 1;
+  }
+  print_info ("%s: %zu training shapes, %zu validation pairs of %zu rows; %.1f s\n", dataset.name.c_str (),
+              dataset.train.size () - std::size_t (validation_shapes), validation.getPairCount (),
+              validation.getRowCount (), timer.toc () / 1000.0);
+
+  std::vector<LogRow> log;
+  if (resume) {
+    if (!loadCheckpoint (trainer, checkpoint_path, error)) {
+      print_error ("%s\n", error.c_str ());
+      return 1;
+    }
+    log = readLog (log_path, trainer.getIteration ());
+    print_info ("resumed at iteration %llu (best validation %.4f at %llu)\n",
+                (unsigned long long)trainer.getIteration (), trainer.getBestError (),
+                (unsigned long long)trainer.getBestIteration ());
+  }
+  print_info ("training %s\n", trainer.getOptions ().describe ().c_str ());
+
+  std::signal (SIGINT, onSignal);
+  std::signal (SIGTERM, onSignal);
+  const auto start = std::chrono::steady_clock::now ();
+  const double seconds_before = log.empty () ? 0.0 : log.back ().seconds;
+  const auto elapsed = [&] {
+    return seconds_before + std::chrono::duration<double> (std::chrono::steady_clock::now () - start).count ();
+  };
+  const auto writeBest = [&] {
+    const EmbeddingModel::Ptr best = trainer.getBestModel ();
+    if (!saveModel (*best, output, error)) {
+      print_error ("%s\n", error.c_str ());
+      return false;
+    }
+    return true;
+  };
+  const auto validate = [&] (LogRow& row) {
+    if (!validation.evaluate (trainer.getModel (), trainer.getOptions ().threads, row.validation, error)) {
+      print_error ("%s\n", error.c_str ());
+      return false;
+    }
+    return !trainer.recordValidation (row.validation) || writeBest ();
+  };
+  const auto checkpoint = [&] {
+    if (!saveCheckpoint (trainer, checkpoint_path, error)) {
+      print_error ("%s\n", error.c_str ());
+      return false;
+    }
+    return writeText (log_path, logText (log)) && writePlots (plot_prefix, log);
+  };
+
+  const std::uint64_t first = trainer.getIteration ();
+  program::ProgressBar progress (std::size_t (std::uint64_t (iterations) - std::min<std::uint64_t> (first, iterations)),
+                                 "iterations");
+  LossValues sum;
+  int summed = 0;
+  bool out_of_time = false;
+  while (trainer.getIteration () < std::uint64_t (iterations) && !stop_signal && !out_of_time) {
+    LossValues values;
+    if (!trainer.step (values, error)) {
+      print_error ("%s\n", error.c_str ());
+      return 1;
+    }
+    sum.total += values.total;
+    sum.nn += values.nn;
+    sum.regularizer += values.regularizer;
+    ++summed;
+    const std::uint64_t it = trainer.getIteration ();
+    out_of_time = minutes > 0 && elapsed () >= 60.0 * minutes;
+    const bool last = it == std::uint64_t (iterations) || out_of_time || stop_signal;
+    if (it % std::uint64_t (validate_every) == 0 || it % std::uint64_t (checkpoint_every) == 0 || last) {
+      LogRow row{it, sum.total / summed, sum.nn / summed, sum.regularizer / summed, NAN, elapsed ()};
+      if ((it % std::uint64_t (validate_every) == 0 || last) && !validate (row))
+        return 1;
+      log.push_back (row);
+      sum = LossValues ();
+      summed = 0;
+      if (!checkpoint ())
+        return 1;
+    }
+    char status[96];
+    std::snprintf (status, sizeof status, "loss %.4f, best validation %.4f", values.total, trainer.getBestError ());
+    progress.update (std::size_t (it - first), status);
+  }
+  if (!writeBest ())
+    return 1;
+  print_info ("best validation error %.4f (x100: %.2f) at iteration %llu; wrote %s\n", trainer.getBestError (),
+              100.0 * trainer.getBestError (), (unsigned long long)trainer.getBestIteration (), output.c_str ());
+  if (stop_signal) {
+    print_error ("stopped by signal %d at iteration %llu; the checkpoint is written, continue with -resume\n",
+                 int (stop_signal), (unsigned long long)trainer.getIteration ());
+    return 128 + stop_signal;
+  }
+  return 0;
+}

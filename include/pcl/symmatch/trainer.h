@@ -1,0 +1,143 @@
+#pragma once
+
+#include <pcl/symmatch/adam.h>
+#include <pcl/symmatch/augmentation.h>
+#include <pcl/symmatch/embedding_model.h>
+#include <pcl/symmatch/random.h>
+#include <pcl/symmatch/training_shape.h>
+#include <pcl/symmatch/training_step.h>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief Everything that decides a training run's result. The defaults are the paper's:
+ * Adam at 1e-4, 8 pairs of 3000 points a step, tau 0.3, the objective's gamma.
+ */
+struct TrainerOptions
+{
+  LossOptions loss;
+  int pairs = 8;
+  int points = 3000;
+  double learning_rate = 1e-4;
+  AugmentationOptions augmentation;
+  std::uint64_t seed = 1;
+  /** \brief Threads of the network (0: all cores). Part of the result: sums over threads
+   * are added in another order with another count.
+   */
+  int threads = 0;
+
+  /** \brief One line naming every option; a checkpoint stores it, and resuming under other
+   * options is refused.
+   */
+  std::string
+  describe () const;
+
+  /** \brief False with a one-line reason for values no run can use. */
+  bool
+  check (std::string& error) const;
+};
+
+/** \brief A training run: the model, its optimiser and the random streams that draw the
+ * batches, stepped one iteration at a time.
+ *
+ * Each step draws pairs (x, y), x != y, uniformly from the training shapes, builds them with
+ * makeTrainingPair and takes one Adam step on the batch loss. serializeState captures
+ * everything the next steps depend on, so a run restored from it continues exactly as the
+ * uninterrupted run would have, bit for bit, with the same options and threads. The best
+ * model by validation error (recordValidation) is kept alongside.
+ */
+class Trainer
+{
+public:
+  Trainer (const TrainerOptions& options, const PointNetConfig& config, const InputNormalization& normalization);
+
+  Trainer (const Trainer&) = delete;
+  Trainer&
+  operator= (const Trainer&) = delete;
+
+  /** \brief The shapes pairs are drawn from: at least two, with symmetry when the objective
+   * needs it (nn_nnsym, sup).
+   */
+  bool
+  setShapes (std::vector<TrainingShape> shapes, std::string& error);
+
+  /** \brief One iteration; values gets the batch's losses. */
+  bool
+  step (LossValues& values, std::string& error);
+
+  /** \brief Iterations taken so far. */
+  std::uint64_t
+  getIteration () const
+  {
+    return iteration_;
+  }
+
+  const EmbeddingModel&
+  getModel () const
+  {
+    return model_;
+  }
+
+  const TrainerOptions&
+  getOptions () const
+  {
+    return options_;
+  }
+
+  /** \brief Records the validation error of the current model; keeps a copy of the model
+   * when it is the lowest so far. Returns true when it is.
+   */
+  bool
+  recordValidation (double error);
+
+  /** \brief The lowest validation error recorded (infinity before any) and its iteration. */
+  double
+  getBestError () const
+  {
+    return best_error_;
+  }
+  std::uint64_t
+  getBestIteration () const
+  {
+    return best_iteration_;
+  }
+
+  /** \brief The model of the lowest validation error, or the current one before any. */
+  EmbeddingModel::Ptr
+  getBestModel () const;
+
+  /** \brief The run's state: options, iteration, model, optimiser moments, random streams
+   * and the best model.
+   */
+  std::string
+  serializeState () const;
+
+  /** \brief Restores serializeState's bytes; refused (state unchanged) when they come from a
+   * run with other options or another network, or are malformed.
+   */
+  bool
+  deserializeState (const std::string& bytes, std::string& error);
+
+private:
+  bool
+  needsSymmetry () const;
+
+  TrainerOptions options_;
+  EmbeddingModel model_;
+  TrainingStep<float> step_;
+  Adam<float> adam_;
+  Random random_;  // draws the pairs, their points and their augmentation
+  std::vector<TrainingShape> shapes_;
+  std::uint64_t iteration_ = 0;
+  double best_error_ = std::numeric_limits<double>::infinity ();
+  std::uint64_t best_iteration_ = 0;
+  std::string best_model_;  // serialised
+};
+
+}  // namespace symmatch
+}  // namespace pcl

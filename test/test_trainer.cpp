@@ -1,0 +1,230 @@
+#include <pcl/symmatch/checkpoint.h>
+#include <pcl/symmatch/model_file.h>
+#include <pcl/symmatch/synthetic_figure.h>
+#include <pcl/symmatch/trainer.h>
+
+#include "temporary_directory.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+using namespace pcl::symmatch;
+
+namespace {
+
+/** \brief A synthetic figure in a pose as a training shape: one vertex order, known mirror. */
+TrainingShape
+figureShape (const SyntheticFigure& figure, std::uint64_t pose_seed, bool with_symmetry)
+{
+  TrainingShape shape;
+  shape.name = "pose" + std::to_string (pose_seed);
+  const Eigen::MatrixXf points = figure.computePoints (FigurePose::randomPose (pose_seed, 0.6f));
+  for (Eigen::Index i = 0; i < points.rows (); ++i)
+    shape.vertices.push_back (pcl::PointXYZ (points (i, 0), points (i, 1), points (i, 2)));
+  shape.row_of_vertex.resize (points.rows ());
+  std::iota (shape.row_of_vertex.begin (), shape.row_of_vertex.end (), 0);
+  shape.row_vertex = shape.row_of_vertex;
+  if (with_symmetry)
+    shape.symmetric_vertex = figure.getSymmetry ();
+  return shape;
+}
+
+PointNetConfig
+smallNetwork ()
+{
+  PointNetConfig config;
+  config.point_widths = {16, 32};
+  config.global_widths = {32};
+  config.head_widths = {32};
+  config.embedding_size = 8;
+  return config;
+}
+
+class TrainerTest : public ::testing::Test
+{
+protected:
+  TrainerTest () : figure_ (FigureProportions (), 400, 5)
+  {
+    options_.pairs = 2;
+    options_.points = 128;
+    options_.learning_rate = 1e-3;
+    options_.seed = 7;
+    options_.threads = 2;
+  }
+
+  std::vector<TrainingShape>
+  shapes (bool with_symmetry = true) const
+  {
+    std::vector<TrainingShape> result;
+    for (std::uint64_t pose = 1; pose <= 4; ++pose)
+      result.push_back (figureShape (figure_, pose, with_symmetry));
+    return result;
+  }
+
+  /** \brief A trainer on the shapes, stepped `steps` times. */
+  std::unique_ptr<Trainer>
+  trained (int steps, const TrainerOptions& options) const
+  {
+    auto trainer = std::make_unique<Trainer> (options, smallNetwork (), InputNormalization ());
+    std::string error;
+    EXPECT_TRUE (trainer->setShapes (shapes (), error)) << error;
+    LossValues values;
+    for (int s = 0; s < steps; ++s)
+      EXPECT_TRUE (trainer->step (values, error)) << error;
+    return trainer;
+  }
+
+  SyntheticFigure figure_;
+  TrainerOptions options_;
+  test::TemporaryDirectory directory_{"test_trainer"};
+};
+
+}  // namespace
+
+TEST_F (TrainerTest, ResumedRunEqualsTheUninterruptedRunBitForBit)
+{
+  for (Objective objective : {Objective::SUP, Objective::UNSUP}) {
+    TrainerOptions options = options_;
+    options.loss.objective = objective;
+    options.loss.gamma = defaultGamma (objective);
+    options.loss.comm_rows = 32;  // the unsupervised estimator draws rows: its stream must resume too
+    const auto whole = trained (6, options);
+
+    const auto first_half = trained (3, options);
+    const std::string path = directory_.path () + "/run.checkpoint";
+    std::string error;
+    ASSERT_TRUE (saveCheckpoint (*first_half, path, error)) << error;
+    Trainer resumed (options, smallNetwork (), InputNormalization ());
+    ASSERT_TRUE (resumed.setShapes (shapes (), error)) << error;
+    ASSERT_TRUE (loadCheckpoint (resumed, path, error)) << error;
+    EXPECT_EQ (resumed.getIteration (), 3u);
+    LossValues values;
+    for (int s = 0; s < 3; ++s)
+      ASSERT_TRUE (resumed.step (values, error)) << error;
+    EXPECT_EQ (resumed.getModel ().getNetwork ().getParameters (), whole->getModel ().getNetwork ().getParameters ())
+        << objectiveName (objective);
+    EXPECT_EQ (resumed.serializeState (), whole->serializeState ()) << objectiveName (objective);
+  }
+}
+
+TEST_F (TrainerTest, TheLossFallsAndTheBestModelIsKept)
+{
+  Trainer trainer (options_, smallNetwork (), InputNormalization ());
+  std::string error;
+  ASSERT_TRUE (trainer.setShapes (shapes (), error)) << error;
+  double early = 0.0, late = 0.0;
+  LossValues values;
+  for (int s = 0; s < 120; ++s) {
+    ASSERT_TRUE (trainer.step (values, error)) << error;
+    if (s < 10)
+      early += values.total;
+    if (s >= 110)
+      late += values.total;
+    if (s == 59)
+      EXPECT_TRUE (trainer.recordValidation (0.5));
+  }
+  EXPECT_LT (late, 0.6 * early) << "first 10: " << early / 10 << ", last 10: " << late / 10;
+  EXPECT_FALSE (trainer.recordValidation (0.7));
+  EXPECT_EQ (trainer.getBestIteration (), 60u);
+  EXPECT_EQ (trainer.getBestError (), 0.5);
+  // The kept model is the one of iteration 60, not the current one.
+  EXPECT_NE (trainer.getBestModel ()->getNetwork ().getParameters (),
+             trainer.getModel ().getNetwork ().getParameters ());
+}
+
+TEST_F (TrainerTest, CheckpointsOfOtherRunsAndDamagedFilesAreRefused)
+{
+  const auto trainer = trained (2, options_);
+  const std::string path = directory_.path () + "/run.checkpoint";
+  std::string error;
+  ASSERT_TRUE (saveCheckpoint (*trainer, path, error)) << error;
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
+
+  TrainerOptions other = options_;
+  other.learning_rate = 2e-3;
+  Trainer different_options (other, smallNetwork (), InputNormalization ());
+  ASSERT_TRUE (different_options.setShapes (shapes (), error));
+  EXPECT_FALSE (loadCheckpoint (different_options, path, error));
+  EXPECT_NE (error.find ("other options"), std::string::npos) << error;
+
+  Trainer different_shapes (options_, smallNetwork (), InputNormalization ());
+  std::vector<TrainingShape> moved = shapes ();
+  moved[1].vertices[0].x += 0.01f;
+  ASSERT_TRUE (different_shapes.setShapes (moved, error));
+  EXPECT_FALSE (loadCheckpoint (different_shapes, path, error));
+  EXPECT_NE (error.find ("other shapes"), std::string::npos) << error;
+
+  PointNetConfig wider = smallNetwork ();
+  wider.head_widths = {48};
+  Trainer different_network (options_, wider, InputNormalization ());
+  ASSERT_TRUE (different_network.setShapes (shapes (), error));
+  EXPECT_FALSE (loadCheckpoint (different_network, path, error));
+  EXPECT_NE (error.find ("network differs"), std::string::npos) << error;
+
+  Trainer fresh (options_, smallNetwork (), InputNormalization ());
+  ASSERT_TRUE (fresh.setShapes (shapes (), error));
+  const std::string before = fresh.serializeState ();
+  std::string bytes;
+  {
+    std::ifstream in (path, std::ios::binary);
+    bytes.assign (std::istreambuf_iterator<char> (in), {});
+  }
+  for (std::size_t at : {std::size_t (3), bytes.size () / 2, bytes.size () - 1}) {
+    std::string damaged = bytes;
+    damaged[at] ^= 0x04;
+    std::ofstream (path, std::ios::binary) << damaged;
+    EXPECT_FALSE (loadCheckpoint (fresh, path, error));
+    EXPECT_NE (error.find ("checksum"), std::string::npos) << error;
+  }
+  std::ofstream (path, std::ios::binary) << bytes.substr (0, bytes.size () / 3);
+  EXPECT_FALSE (loadCheckpoint (fresh, path, error));
+  std::ofstream (path, std::ios::binary) << "xy";
+  EXPECT_FALSE (loadCheckpoint (fresh, path, error));
+  EXPECT_NE (error.find ("not a checkpoint"), std::string::npos) << error;
+  EXPECT_FALSE (loadCheckpoint (fresh, directory_.path () + "/missing", error));
+  EXPECT_NE (error.find ("cannot open"), std::string::npos) << error;
+  // None of the refusals touched the trainer.
+  EXPECT_EQ (fresh.serializeState (), before);
+}
+
+TEST_F (TrainerTest, ObjectivesThatNeedSymmetryRefuseShapesWithoutIt)
+{
+  std::string error;
+  Trainer supervised (options_, smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (supervised.setShapes (shapes (false), error));
+  EXPECT_NE (error.find ("needs symmetry"), std::string::npos) << error;
+  TrainerOptions options = options_;
+  options.loss.objective = Objective::UNSUP;
+  Trainer unsupervised (options, smallNetwork (), InputNormalization ());
+  EXPECT_TRUE (unsupervised.setShapes (shapes (false), error)) << error;
+  EXPECT_FALSE (unsupervised.setShapes ({figureShape (figure_, 1, false)}, error));
+  EXPECT_NE (error.find ("at least 2 shapes"), std::string::npos) << error;
+  LossValues values;
+  Trainer empty (options, smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (empty.step (values, error));
+}
+
+TEST (TrainerOptions, BadValuesAreRefused)
+{
+  std::string error;
+  EXPECT_TRUE (TrainerOptions ().check (error)) << error;
+  TrainerOptions options;
+  options.pairs = 0;
+  EXPECT_FALSE (options.check (error));
+  options = TrainerOptions ();
+  options.learning_rate = -1;
+  EXPECT_FALSE (options.check (error));
+  options = TrainerOptions ();
+  options.loss.tau = 0;
+  EXPECT_FALSE (options.check (error));
+  options = TrainerOptions ();
+  options.augmentation.outliers = 1.5;
+  EXPECT_FALSE (options.check (error));
+  // The description names what decides the result.
+  EXPECT_NE (TrainerOptions ().describe ().find ("objective sup"), std::string::npos);
+  EXPECT_NE (TrainerOptions ().describe ().find ("lr 0.0001, "), std::string::npos);
+  EXPECT_NE (TrainerOptions ().describe ().find ("tau 0.3, "), std::string::npos);
+}
