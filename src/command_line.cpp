@@ -14,6 +14,7 @@ checkCommandLine (int argc, const char* const* argv, const std::vector<std::stri
     return std::find (list.begin (), list.end (), arg) != list.end ();
   };
   positional.clear ();
+  std::vector<std::string> seen;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     // A lone "-" or a negative number is an ordinary argument, not an option.
@@ -22,6 +23,12 @@ checkCommandLine (int argc, const char* const* argv, const std::vector<std::stri
       positional.push_back (arg);
       continue;
     }
+    // Given twice, an option is ambiguous: PCL's parser would silently take the first.
+    if (known (seen, arg)) {
+      error = "option " + arg + " given twice";
+      return false;
+    }
+    seen.push_back (arg);
     if (known (switches, arg))
       continue;
     if (!known (options, arg)) {

@@ -51,3 +51,7 @@ target_compile_definitions(test_eval_app PRIVATE
   EVAL_APP="$<TARGET_FILE:pcl_symmatch_eval>"
   SYMMATCH_TEST_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
 add_dependencies(test_eval_app pcl_symmatch_eval)
+
+# test_train_app runs the training program on datasets it writes.
+target_compile_definitions(test_train_app PRIVATE TRAIN_APP="$<TARGET_FILE:pcl_symmatch_train>")
+add_dependencies(test_train_app pcl_symmatch_train)

@@ -1,0 +1,191 @@
+// pcl_symmatch_train, run as a user runs it, on small datasets written by the tests.
+#include <pcl/symmatch/model_file.h>
+
+#include "program_runner.h"
+#include "temporary_directory.h"
+#include "test_datasets.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace test = pcl::symmatch::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Small enough that an iteration takes a few tens of milliseconds.
+const std::string kSmall = " -validation_shapes 2 -validation_pairs 2 -validation_rows 20 -points 48 -pairs 2";
+
+class TrainAppTest : public ::testing::Test
+{
+protected:
+  void
+  SetUp () override
+  {
+    root_ = directory_.path ();
+    ASSERT_FALSE (root_.empty ());
+    test::icosphere (2, sphere_, triangles_);
+    folder_ = test::writeRemeshed (root_, sphere_, triangles_).string ();
+  }
+
+  test::RunResult
+  run (const std::string& args) const
+  {
+    return test::runProgram (TRAIN_APP, args, root_.string ());
+  }
+
+  void
+  expectFailure (const std::string& args, const std::string& reason) const
+  {
+    test::expectOneLineFailure (run (args), reason, args);
+  }
+
+  /** \brief Starts the program in the background; its process id. */
+  pid_t
+  start (const std::string& args) const
+  {
+    const std::string command = std::string ("exec ") + TRAIN_APP + " " + args + " > " + (root_ / "bg.out").string () +
+                                " 2> " + (root_ / "bg.err").string ();
+    const pid_t pid = ::fork ();
+    if (pid == 0) {
+      ::execl ("/bin/sh", "sh", "-c", command.c_str (), static_cast<char*> (nullptr));
+      ::_exit (127);
+    }
+    return pid;
+  }
+
+  static int
+  waitFor (pid_t pid)
+  {
+    int status = 0;
+    ::waitpid (pid, &status, 0);
+    return WIFEXITED (status) ? WEXITSTATUS (status) : 128 + WTERMSIG (status);
+  }
+
+  std::string
+  path (const std::string& name) const
+  {
+    return (root_ / name).string ();
+  }
+
+  test::TemporaryDirectory directory_{"test_train_app"};
+  fs::path root_;
+  std::string folder_;
+  test::Cloud sphere_;
+  test::Triangles triangles_;
+};
+
+/** \brief The log without its wall-time column, which no two runs share. */
+std::string
+logWithoutTimes (const std::string& path)
+{
+  std::string kept;
+  std::stringstream lines (test::readFile (path));
+  for (std::string line; std::getline (lines, line);)
+    kept += line.substr (0, line.rfind (',')) + "\n";
+  return kept;
+}
+
+}  // namespace
+
+TEST_F (TrainAppTest, TrainsAndWritesModelLogPlotsAndCheckpoint)
+{
+  const test::RunResult result =
+      run ("-folder " + folder_ + kSmall + " -iterations 6 -validate_every 3 -checkpoint_every 2 " + path ("a.model"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  std::string error;
+  ASSERT_TRUE (pcl::symmatch::loadModel (path ("a.model"), error)) << error;
+  for (const char* name : {"a.checkpoint", "a.csv", "a_loss.svg", "a_validation.svg"})
+    EXPECT_TRUE (fs::is_regular_file (root_ / name)) << name;
+  // A row at every checkpoint and validation: iterations 2, 3, 4, 6.
+  EXPECT_EQ (logWithoutTimes (path ("a.csv")).substr (0, 29), "iteration,loss,nn,regularizer");
+  std::stringstream log (test::readFile (path ("a.csv")));
+  std::vector<std::string> iterations;
+  for (std::string line; std::getline (log, line);)
+    iterations.push_back (line.substr (0, line.find (',')));
+  EXPECT_EQ (iterations, (std::vector<std::string>{"iteration", "2", "3", "4", "6"}));
+  EXPECT_NE (result.output.find ("best validation error"), std::string::npos) << result.output;
+}
+
+TEST_F (TrainAppTest, ResumedRunWritesTheModelOfTheUninterruptedRun)
+{
+  const std::string common = "-folder " + folder_ + kSmall + " -validate_every 2 -checkpoint_every 2 ";
+  ASSERT_EQ (run (common + "-iterations 8 " + path ("whole.model")).status, 0);
+  ASSERT_EQ (run (common + "-iterations 4 " + path ("part.model")).status, 0);
+  const test::RunResult resumed = run (common + "-iterations 8 -resume " + path ("part.model"));
+  ASSERT_EQ (resumed.status, 0) << resumed.errors;
+  EXPECT_NE (resumed.output.find ("resumed at iteration 4"), std::string::npos) << resumed.output;
+  EXPECT_EQ (test::readFile (path ("part.model")), test::readFile (path ("whole.model")));
+  EXPECT_EQ (logWithoutTimes (path ("part.csv")), logWithoutTimes (path ("whole.csv")));
+}
+
+TEST_F (TrainAppTest, SigtermWritesACheckpointThatResumes)
+{
+  const std::string common = "-folder " + folder_ + kSmall + " -checkpoint_every 1000 -validate_every 1000 ";
+  const pid_t pid = start (common + "-iterations 100000 " + path ("t.model"));
+  // Wait until it trains: the first progress line is printed at 10 % only, so wait on time.
+  std::this_thread::sleep_for (std::chrono::seconds (4));
+  ::kill (pid, SIGTERM);
+  EXPECT_EQ (waitFor (pid), 128 + SIGTERM);
+  const std::string errors = test::readFile (path ("bg.err"));
+  EXPECT_NE (errors.find ("continue with -resume"), std::string::npos) << errors;
+  ASSERT_TRUE (fs::is_regular_file (path ("t.checkpoint")));
+  std::string error;
+  EXPECT_TRUE (pcl::symmatch::loadModel (path ("t.model"), error)) << error;
+  // The stop was at some iteration past 0; two more finish the run.
+  const test::RunResult resumed = run (common + "-iterations 100000 -minutes 0.01 -resume " + path ("t.model"));
+  EXPECT_EQ (resumed.status, 0) << resumed.errors;
+  EXPECT_NE (resumed.output.find ("resumed at iteration"), std::string::npos) << resumed.output;
+  EXPECT_EQ (resumed.output.find ("resumed at iteration 0 "), std::string::npos) << resumed.output;
+}
+
+TEST_F (TrainAppTest, SigkillAtRandomMomentsNeverLeavesABrokenCheckpoint)
+{
+  const std::string args = "-folder " + folder_ + kSmall + " -checkpoint_every 1 -validate_every 3 -iterations 100000 ";
+  std::srand (17);
+  bool started = false;
+  for (int round = 0; round < 4; ++round) {
+    const pid_t pid = start (args + (started ? "-resume " : "") + path ("k.model"));
+    std::this_thread::sleep_for (std::chrono::milliseconds (1500 + std::rand () % 1500));
+    ::kill (pid, SIGKILL);
+    EXPECT_EQ (waitFor (pid), 128 + SIGKILL);
+    started = started || fs::exists (path ("k.checkpoint"));
+    if (started) {
+      // Whatever moment the kill hit, the checkpoint is whole: a resume accepts it.
+      const test::RunResult check = run (args + "-minutes 0.001 -resume " + path ("k.model"));
+      ASSERT_EQ (check.status, 0) << "round " << round << ": " << check.errors;
+    }
+  }
+  EXPECT_TRUE (started);
+}
+
+TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
+{
+  const std::string folder = "-folder " + folder_ + kSmall + " ";
+  ASSERT_EQ (run (folder + "-iterations 1 " + path ("b.model")).status, 0);
+  expectFailure (folder + "-iterations 2 " + path ("b.model"), "continue that run with -resume");
+  expectFailure (folder + "-iterations 2 -resume " + path ("c.model"), "cannot open");
+  expectFailure (folder + "-iterations 2 -lr 0.002 -resume " + path ("b.model"), "other options");
+  expectFailure (folder + "-objective supervised " + path ("d.model"), "unknown objective 'supervised'");
+  expectFailure (folder + "-subsampling grid " + path ("d.model"), "unknown subsampling 'grid'");
+  expectFailure ("-folder " + folder_ + " -points 1 " + path ("d.model"), "-points must be at least 2");
+  expectFailure (folder + "-points 10 " + path ("d.model"), "option -points given twice");
+  expectFailure (folder + "-outliers 1 " + path ("d.model"), "outlier fraction");
+  expectFailure (folder + "-bogus 1 " + path ("d.model"), "unknown option");
+  expectFailure (folder, "expected one output model path");
+  expectFailure (folder + path ("no/such/d.model"), "no folder");
+  expectFailure ("-folder " + path ("nothing") + " " + path ("d.model"), "does not exist");
+  expectFailure ("-folder " + folder_ + " -validation_shapes 7 " + path ("d.model"), "too few");
+  const std::string poses = test::writePoses (root_, sphere_, triangles_).string ();
+  expectFailure ("-folder " + poses + kSmall + " " + path ("d.model"), "needs symmetry");
+  // A checkpoint of another kind of file is refused, not trusted.
+  std::ofstream (path ("e.checkpoint")) << "not a checkpoint at all";
+  expectFailure (folder + "-resume " + path ("e.model"), "checksum");
+}
