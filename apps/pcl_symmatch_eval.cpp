@@ -4,7 +4,6 @@
 #include "program_support.h"
 #include "progress_bar.h"
 
-#include <pcl/symmatch/atomic_file.h>
 #include <pcl/symmatch/dataset.h>
 #include <pcl/symmatch/geodesic_error.h>
 #include <pcl/symmatch/laplace_beltrami.h>
@@ -141,33 +140,6 @@ splitList (const std::string& list, std::vector<std::string>& items)
   }
 }
 
-/** \brief False with a one-line error when path's folder does not exist, so that a typo
- * is found before the work rather than after it.
- */
-bool
-checkOutputFolder (const std::string& path)
-{
-  const std::filesystem::path folder = std::filesystem::path (path).parent_path ();
-  std::error_code code;
-  if (path.empty () || folder.empty () || std::filesystem::is_directory (folder, code))
-    return true;
-  print_error ("cannot write %s: no folder %s\n", path.c_str (), folder.c_str ());
-  return false;
-}
-
-bool
-writeText (const std::string& path, const std::string& text)
-{
-  std::string error;
-  const bool ok = replaceFile (
-      path, [&] (int fd, const std::string& temp, std::string& e) { return writeAll (fd, text, temp, e); }, error);
-  if (!ok)
-    print_error ("%s\n", error.c_str ());
-  else
-    print_info ("wrote %s\n", path.c_str ());
-  return ok;
-}
-
 }  // namespace
 
 int
@@ -183,14 +155,8 @@ main (int argc, char** argv)
   if (status >= 0)
     return status;
 
-  std::string data_root, dataset_name = "faust_r", folder, task = "match", split = "test", method_list = "learned",
-                         basis_kind = "mesh";
+  std::string task = "match", split = "test", method_list = "learned", basis_kind = "mesh";
   std::string model_path = getDefaultModelPath (), cache_dir, csv_path, curve_path, svg_path;
-  if (const char* environment = std::getenv ("SYMMATCH_DATA"))
-    data_root = environment;
-  parse_argument (argc, argv, "-data", data_root);
-  parse_argument (argc, argv, "-dataset", dataset_name);
-  parse_argument (argc, argv, "-folder", folder);
   parse_argument (argc, argv, "-task", task);
   parse_argument (argc, argv, "-split", split);
   parse_argument (argc, argv, "-method", method_list);
@@ -216,7 +182,6 @@ main (int argc, char** argv)
     return 1;
   zoomout_options.threads = 1;  // the pairs run in parallel instead
 
-  const bool noisy = dataset_name == "faust_n";
   if (task != "match" && task != "symmetry") {
     print_error ("-task must be match or symmetry, not '%s'\n", task.c_str ());
     return 1;
@@ -238,7 +203,8 @@ main (int argc, char** argv)
     print_error ("-pairs and -noise_seed must not be negative\n");
     return 1;
   }
-  if (!checkOutputFolder (csv_path) || !checkOutputFolder (curve_path) || !checkOutputFolder (svg_path))
+  if (!program::checkOutputFolder (csv_path) || !program::checkOutputFolder (curve_path) ||
+      !program::checkOutputFolder (svg_path))
     return 1;
   std::error_code code;
   if (!cache_dir.empty () && !std::filesystem::is_directory (cache_dir, code) &&
@@ -268,27 +234,10 @@ main (int argc, char** argv)
 
   // The dataset.
   DatasetDescription dataset;
-  std::string error;
-  if (!folder.empty ()) {
-    if (find_argument (argc, argv, "-dataset") >= 0) {
-      print_error ("give either -folder or -dataset, not both\n");
-      return 1;
-    }
-    if (!describeDatasetFolder (folder, dataset, error)) {
-      print_error ("%s\n", error.c_str ());
-      return 1;
-    }
-  }
-  else {
-    if (data_root.empty ()) {
-      print_error ("no data: give -data DIR (the folder holding faust_r/, faust_a/, scape_a/) or set SYMMATCH_DATA\n");
-      return 1;
-    }
-    if (!describeDataset (data_root, noisy ? "faust_r" : dataset_name, dataset, error)) {
-      print_error ("%s\n", noisy ? error.c_str () : (error + "; faust_n is also known").c_str ());
-      return 1;
-    }
-  }
+  std::string dataset_name, error;
+  if (!program::readDataset (argc, argv, {{"faust_n", "faust_r"}}, dataset_name, dataset))
+    return 1;
+  const bool noisy = dataset_name == "faust_n";
   if (noisy && zoomout && find_argument (argc, argv, "-zoomout_basis") >= 0 && basis_kind == "mesh") {
     print_error ("faust_n's inputs are clouds: its ZoomOut uses the cloud Laplacian\n");
     return 1;
@@ -542,10 +491,13 @@ main (int argc, char** argv)
     curve += "\n";
   }
   print_info ("\n");
-  if (!csv_path.empty () && !writeText (csv_path, csv))
-    return 1;
-  if (!curve_path.empty () && !writeText (curve_path, curve))
-    return 1;
+  for (const auto& [path, text] : {std::pair (csv_path, csv), std::pair (curve_path, curve)}) {
+    if (path.empty ())
+      continue;
+    if (!program::writeTextFile (path, text))
+      return 1;
+    print_info ("wrote %s\n", path.c_str ());
+  }
   if (!svg_path.empty ()) {
     SvgPlot plot (label + " " + task + ": accuracy", "geodesic error / sqrt (area)", "fraction of points");
     plot.setYRange (0.0, 1.0);

@@ -1,12 +1,9 @@
 // Trains the embedding network on a benchmark's training shapes (or your own), with
 // validation, the best model kept, checkpoints and exact resume (doc/training.md).
+#include "program_support.h"
 #include "progress_bar.h"
 
-#include <pcl/symmatch/atomic_file.h>
 #include <pcl/symmatch/checkpoint.h>
-#include <pcl/symmatch/command_line.h>
-#include <pcl/symmatch/dataset.h>
-#include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/svg_plot.h>
 #include <pcl/symmatch/trainer.h>
 #include <pcl/symmatch/validation.h>
@@ -130,17 +127,6 @@ readLog (const std::string& path, std::uint64_t iteration)
 }
 
 bool
-writeText (const std::string& path, const std::string& text)
-{
-  std::string error;
-  if (replaceFile (
-          path, [&] (int fd, const std::string& temp, std::string& e) { return writeAll (fd, text, temp, e); }, error))
-    return true;
-  print_error ("%s\n", error.c_str ());
-  return false;
-}
-
-bool
 writePlots (const std::string& prefix, const std::vector<LogRow>& rows)
 {
   std::vector<double> iterations, losses, validation_iterations, validations;
@@ -168,59 +154,45 @@ writePlots (const std::string& prefix, const std::vector<LogRow>& rows)
 int
 main (int argc, char** argv)
 {
-  if (find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help")) {
-    printUsage (argv[0]);
-    return 0;
-  }
   std::vector<std::string> files;
+  const int status = program::parseArguments (argc, argv,
+                                              {"-data",
+                                               "-dataset",
+                                               "-folder",
+                                               "-objective",
+                                               "-gamma",
+                                               "-tau",
+                                               "-k",
+                                               "-lr",
+                                               "-pairs",
+                                               "-points",
+                                               "-iterations",
+                                               "-minutes",
+                                               "-comm_rows",
+                                               "-subsampling",
+                                               "-noise",
+                                               "-outliers",
+                                               "-rotation",
+                                               "-validation_shapes",
+                                               "-validation_pairs",
+                                               "-validation_rows",
+                                               "-validate_every",
+                                               "-checkpoint",
+                                               "-checkpoint_every",
+                                               "-log",
+                                               "-plot",
+                                               "-seed",
+                                               "-threads"},
+                                              {"-resume"}, 1, "one output model path", printUsage, files);
+  if (status >= 0)
+    return status;
   std::string error;
-  if (!checkCommandLine (argc, argv,
-                         {"-data",
-                          "-dataset",
-                          "-folder",
-                          "-objective",
-                          "-gamma",
-                          "-tau",
-                          "-k",
-                          "-lr",
-                          "-pairs",
-                          "-points",
-                          "-iterations",
-                          "-minutes",
-                          "-comm_rows",
-                          "-subsampling",
-                          "-noise",
-                          "-outliers",
-                          "-rotation",
-                          "-validation_shapes",
-                          "-validation_pairs",
-                          "-validation_rows",
-                          "-validate_every",
-                          "-checkpoint",
-                          "-checkpoint_every",
-                          "-log",
-                          "-plot",
-                          "-seed",
-                          "-threads"},
-                         {"-resume"}, files, error)) {
-    print_error ("%s\n", error.c_str ());
-    return 1;
-  }
-  if (files.size () != 1) {
-    print_error ("expected one output model path, got %zu file arguments (-h for help)\n", files.size ());
-    return 1;
-  }
   const std::string output = files[0];
   const std::string stem = output.size () > 6 && output.compare (output.size () - 6, 6, ".model") == 0
                                ? output.substr (0, output.size () - 6)
                                : output;
-  std::string data_root, dataset_name = "faust_r", folder, objective = "sup", subsampling = "random";
+  std::string objective = "sup", subsampling = "random";
   std::string checkpoint_path = stem + ".checkpoint", log_path = stem + ".csv", plot_prefix = stem;
-  if (const char* environment = std::getenv ("SYMMATCH_DATA"))
-    data_root = environment;
-  parse_argument (argc, argv, "-data", data_root);
-  parse_argument (argc, argv, "-dataset", dataset_name);
-  parse_argument (argc, argv, "-folder", folder);
   parse_argument (argc, argv, "-objective", objective);
   parse_argument (argc, argv, "-subsampling", subsampling);
   parse_argument (argc, argv, "-checkpoint", checkpoint_path);
@@ -269,14 +241,9 @@ main (int argc, char** argv)
     return 1;
   }
   // Outputs that cannot be written are found now, not after hours of training.
-  for (const std::string& path : {output, checkpoint_path, log_path, plot_prefix + "_loss.svg"}) {
-    const std::filesystem::path parent = std::filesystem::path (path).parent_path ();
-    std::error_code code;
-    if (!parent.empty () && !std::filesystem::is_directory (parent, code)) {
-      print_error ("cannot write %s: no folder %s\n", path.c_str (), parent.c_str ());
+  for (const std::string& path : {output, checkpoint_path, log_path, plot_prefix + "_loss.svg"})
+    if (!program::checkOutputFolder (path))
       return 1;
-    }
-  }
   const bool resume = find_switch (argc, argv, "-resume");
   std::error_code code;
   if (!resume && std::filesystem::exists (checkpoint_path, code)) {
@@ -286,12 +253,9 @@ main (int argc, char** argv)
 
   // The data: training shapes, and the last ones of the split held out for validation.
   DatasetDescription dataset;
-  if (!folder.empty ()     ? !describeDatasetFolder (folder, dataset, error)
-      : data_root.empty () ? (error = "no data: give -data DIR or set SYMMATCH_DATA", true)
-                           : !describeDataset (data_root, dataset_name, dataset, error)) {
-    print_error ("%s\n", error.c_str ());
+  std::string dataset_name;
+  if (!program::readDataset (argc, argv, {}, dataset_name, dataset))
     return 1;
-  }
   if (dataset.train.size () < std::size_t (validation_shapes) + 2) {
     print_error ("%s has %zu training shapes: too few to hold out %d for validation\n", dataset.name.c_str (),
                  dataset.train.size (), validation_shapes);
@@ -381,7 +345,7 @@ main (int argc, char** argv)
       print_error ("%s\n", error.c_str ());
       return false;
     }
-    return writeText (log_path, logText (log)) && writePlots (plot_prefix, log);
+    return program::writeTextFile (log_path, logText (log)) && writePlots (plot_prefix, log);
   };
 
   const std::uint64_t first = trainer.getIteration ();

@@ -79,6 +79,22 @@ toRows (const pcl::PointCloud<Descriptor>& descriptors, Values values)
   return rows;
 }
 
+/** \brief Runs a PCL feature estimator with normals at one radius; its descriptors as rows. */
+template <int Size, typename Estimation, typename Values>
+Eigen::MatrixXf
+estimate (Estimation&& estimation, const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+          const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::search::KdTree<pcl::PointXYZ>::Ptr& tree,
+          double radius, Values values)
+{
+  estimation.setInputCloud (cloud);
+  estimation.setInputNormals (normals);
+  estimation.setSearchMethod (tree);
+  estimation.setRadiusSearch (radius);
+  typename std::decay_t<Estimation>::PointCloudOut descriptors;
+  estimation.compute (descriptors);
+  return toRows<Size> (descriptors, values);
+}
+
 }  // namespace detail
 
 /** \brief The descriptors of cloud, one row per point. */
@@ -123,26 +139,14 @@ describePoints (DescriptorMethod method, const pcl::PointCloud<pcl::PointXYZ>::C
     if (n.getNormalVector3fMap ().dot ((*cloud)[i].getVector3fMap () - centroid.head<3> ()) < 0.0f)
       n.getNormalVector3fMap () *= -1.0f;
   }
-  if (method == DescriptorMethod::FPFH) {
-    pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> estimation (unsigned (options.threads));
-    estimation.setInputCloud (cloud);
-    estimation.setInputNormals (normals);
-    estimation.setSearchMethod (tree);
-    estimation.setRadiusSearch (options.fpfh_radius * unit);
-    pcl::PointCloud<pcl::FPFHSignature33> descriptors;
-    estimation.compute (descriptors);
-    rows = detail::toRows<33> (descriptors, [] (const pcl::FPFHSignature33& d) { return d.histogram; });
-  }
-  else {
-    pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> estimation (unsigned (options.threads));
-    estimation.setInputCloud (cloud);
-    estimation.setInputNormals (normals);
-    estimation.setSearchMethod (tree);
-    estimation.setRadiusSearch (options.shot_radius * unit);
-    pcl::PointCloud<pcl::SHOT352> descriptors;
-    estimation.compute (descriptors);
-    rows = detail::toRows<352> (descriptors, [] (const pcl::SHOT352& d) { return d.descriptor; });
-  }
+  if (method == DescriptorMethod::FPFH)
+    rows = detail::estimate<33> (
+        pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> (unsigned (options.threads)), cloud,
+        normals, tree, options.fpfh_radius * unit, [] (const pcl::FPFHSignature33& d) { return d.histogram; });
+  else
+    rows = detail::estimate<352> (
+        pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> (unsigned (options.threads)), cloud, normals,
+        tree, options.shot_radius * unit, [] (const pcl::SHOT352& d) { return d.descriptor; });
   if (Eigen::Index (cloud->size ()) != rows.rows ()) {
     error = "the descriptor estimation failed";
     return false;

@@ -1,7 +1,9 @@
 #pragma once
 // What the matching programs share: argument checking, the model, and the outputs.
 
+#include <pcl/symmatch/atomic_file.h>
 #include <pcl/symmatch/command_line.h>
+#include <pcl/symmatch/dataset.h>
 #include <pcl/symmatch/default_model.h>
 #include <pcl/symmatch/laplace_beltrami.h>
 #include <pcl/symmatch/map_error.h>
@@ -170,6 +172,80 @@ refineWithZoomOut (const LaplacianBasis& source, const LaplacianBasis& target, c
   pcl::console::print_info ("ZoomOut %d -> %d, step %d: %.0f ms\n", options.k_start, options.k_end, options.step,
                             timer.toc ());
   return true;
+}
+
+/** \brief Reads where the data is: -folder DIR (your own data, doc/evaluation.md), or
+ * -dataset NAME (default faust_r) under -data DIR (default: the environment variable
+ * SYMMATCH_DATA). A name in aliases is read as the dataset it maps to (faust_n: faust_r,
+ * which the caller then makes noisy); name gets the name as given. False with a one-line
+ * error.
+ */
+inline bool
+readDataset (int argc, char** argv, const std::vector<std::pair<std::string, std::string>>& aliases, std::string& name,
+             DatasetDescription& dataset)
+{
+  std::string root, folder, error;
+  name = "faust_r";
+  if (const char* environment = std::getenv ("SYMMATCH_DATA"))
+    root = environment;
+  pcl::console::parse_argument (argc, argv, "-data", root);
+  pcl::console::parse_argument (argc, argv, "-dataset", name);
+  pcl::console::parse_argument (argc, argv, "-folder", folder);
+  if (!folder.empty ()) {
+    if (pcl::console::find_argument (argc, argv, "-dataset") >= 0) {
+      pcl::console::print_error ("give either -folder or -dataset, not both\n");
+      return false;
+    }
+    if (!describeDatasetFolder (folder, dataset, error)) {
+      pcl::console::print_error ("%s\n", error.c_str ());
+      return false;
+    }
+    name = dataset.name;
+    return true;
+  }
+  if (root.empty ()) {
+    pcl::console::print_error (
+        "no data: give -data DIR (the folder holding faust_r/, faust_a/, scape_a/) or set SYMMATCH_DATA\n");
+    return false;
+  }
+  std::string read_as = name;
+  for (const auto& [alias, target] : aliases)
+    if (name == alias)
+      read_as = target;
+  if (!describeDataset (root, read_as, dataset, error)) {
+    for (const auto& alias : aliases)
+      if (error.rfind ("unknown dataset", 0) == 0)
+        error += ", or " + alias.first;
+    pcl::console::print_error ("%s\n", error.c_str ());
+    return false;
+  }
+  return true;
+}
+
+/** \brief False with a one-line error when path's folder does not exist, so that a typo is
+ * found before the work rather than after it.
+ */
+inline bool
+checkOutputFolder (const std::string& path)
+{
+  const std::filesystem::path folder = std::filesystem::path (path).parent_path ();
+  std::error_code code;
+  if (path.empty () || folder.empty () || std::filesystem::is_directory (folder, code))
+    return true;
+  pcl::console::print_error ("cannot write %s: no folder %s\n", path.c_str (), folder.c_str ());
+  return false;
+}
+
+/** \brief Writes text to path atomically; false with a one-line error. */
+inline bool
+writeTextFile (const std::string& path, const std::string& text)
+{
+  std::string error;
+  if (replaceFile (
+          path, [&] (int fd, const std::string& temp, std::string& e) { return writeAll (fd, text, temp, e); }, error))
+    return true;
+  pcl::console::print_error ("%s\n", error.c_str ());
+  return false;
 }
 
 /** \brief The default model's path for a usage text. */

@@ -1,7 +1,11 @@
-// Evaluation costs: geodesic distances on a mesh of the benchmarks' size.
+// Evaluation costs on a mesh of the benchmarks' size: geodesic distances, Laplace-Beltrami
+// bases and ZoomOut.
 //
 //   build/bench/bench_eval --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <pcl/symmatch/geodesic_distance.h>
+#include <pcl/symmatch/laplace_beltrami.h>
+#include <pcl/symmatch/random.h>
+#include <pcl/symmatch/zoomout.h>
 
 #include <benchmark/benchmark.h>
 
@@ -69,8 +73,63 @@ BM_GeodesicAllSources (benchmark::State& state)
   state.counters["vertices"] = double (vertices.size ());
 }
 
+void
+BM_MeshBasis100 (benchmark::State& state)
+{
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+  sphere (vertices, triangles);
+  LaplacianBasis basis;
+  std::string error;
+  for (auto _ : state)
+    if (!computeShapeBasis (vertices, triangles, 100, basis, error))
+      state.SkipWithError (error.c_str ());
+}
+
+void
+BM_CloudBasis100 (benchmark::State& state)
+{
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+  sphere (vertices, triangles);
+  LaplacianBasis basis;
+  std::string error;
+  for (auto _ : state)
+    if (!computeShapeBasis (vertices, {}, 100, basis, error))
+      state.SkipWithError (error.c_str ());
+}
+
+// The default schedule, 20 to 100 in steps of 5, from a map half right, half random.
+void
+BM_ZoomOut (benchmark::State& state)
+{
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+  sphere (vertices, triangles);
+  LaplacianBasis basis;
+  std::string error;
+  if (!computeShapeBasis (vertices, triangles, 100, basis, error))
+    state.SkipWithError (error.c_str ());
+  const int n = int (vertices.size ());
+  std::vector<int> start (n);
+  Random random (2);
+  for (int i = 0; i < n; ++i)
+    start[i] = random.uniform () < 0.5 ? i : int (random.uniformIndex (n));
+  ZoomOutOptions options;
+  options.threads = int (state.range (0));
+  for (auto _ : state) {
+    std::vector<int> map = start;
+    if (!zoomOut (basis, basis, options, map, error))
+      state.SkipWithError (error.c_str ());
+  }
+  state.counters["threads"] = double (options.threads);
+}
+
 }  // namespace
 
+BENCHMARK (BM_MeshBasis100)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_CloudBasis100)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_ZoomOut)->Arg (1)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_GeodesicSetup)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_GeodesicAllSources)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK_MAIN ();

@@ -1,10 +1,13 @@
 #pragma once
 // Runs a command-line program as a user runs it, for the tests of the programs.
 
+#include "temporary_directory.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -48,6 +51,37 @@ expectOneLineFailure (const RunResult& result, const std::string& reason, const 
   EXPECT_EQ (std::count (result.errors.begin (), result.errors.end (), '\n'), 1) << args << "\n" << result.errors;
   EXPECT_NE (result.errors.find (reason), std::string::npos) << args << "\n" << result.errors;
 }
+
+/** \brief A test of one program, with a scratch folder of its own. */
+class ProgramTest : public ::testing::Test
+{
+protected:
+  ProgramTest (std::string program, const std::string& prefix)
+  : program_ (std::move (program)), directory_ (prefix), root_ (directory_.path ())
+  {}
+
+  RunResult
+  run (const std::string& args) const
+  {
+    return runProgram (program_, args, root_.string ());
+  }
+
+  void
+  expectFailure (const std::string& args, const std::string& reason) const
+  {
+    expectOneLineFailure (run (args), reason, args);
+  }
+
+  std::string
+  path (const std::string& name) const
+  {
+    return (root_ / name).string ();
+  }
+
+  std::string program_;
+  TemporaryDirectory directory_;
+  std::filesystem::path root_;
+};
 
 }  // namespace test
 }  // namespace symmatch

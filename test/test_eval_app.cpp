@@ -20,27 +20,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class EvalAppTest : public ::testing::Test
+class EvalAppTest : public test::ProgramTest
 {
 protected:
+  EvalAppTest () : ProgramTest (EVAL_APP, "test_eval_app") {}
+
   void
   SetUp () override
   {
-    root_ = directory_.path ();
     ASSERT_FALSE (root_.empty ());
     test::icosphere (2, sphere_, triangles_);
-  }
-
-  test::RunResult
-  run (const std::string& args) const
-  {
-    return test::runProgram (EVAL_APP, args, root_.string ());
-  }
-
-  void
-  expectFailure (const std::string& args, const std::string& reason) const
-  {
-    test::expectOneLineFailure (run (args), reason, args);
   }
 
   fs::path
@@ -55,8 +44,6 @@ protected:
     return test::writeRemeshed (root_, sphere_, triangles_);
   }
 
-  TemporaryDirectory directory_{"test_eval_app"};
-  fs::path root_;
   Cloud sphere_;
   Triangles triangles_;
 };

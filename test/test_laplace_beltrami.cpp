@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -140,20 +139,16 @@ TEST (LaplaceBeltrami, CloudSphereSpectrumIsLTimesLPlusOne)
   }
 }
 
-TEST (LaplaceBeltrami, HundredEigenpairsAreTimedAndDeterministic)
+TEST (LaplaceBeltrami, HundredEigenpairsAreDeterministic)
 {
   Cloud grid;
   Triangles triangles;
   flatGrid (70, grid, triangles);
   const Cloud cloud = fibonacciSphere (5000);
   for (const bool mesh : {true, false}) {
-    const auto start = std::chrono::steady_clock::now ();
     LaplacianBasis basis, again;
     std::string error;
     ASSERT_TRUE (computeShapeBasis (mesh ? grid : cloud, mesh ? triangles : Triangles (), 100, basis, error)) << error;
-    const auto done = std::chrono::steady_clock::now ();
-    std::cout << (mesh ? "grid mesh 5041" : "Fibonacci cloud 5000") << ": 100 eigenpairs in "
-              << std::chrono::duration<double> (done - start).count () << " s\n";
     EXPECT_EQ (100, basis.eigenvectors.cols ());
     expectOrthonormal (basis);
     ASSERT_TRUE (computeShapeBasis (mesh ? grid : cloud, mesh ? triangles : Triangles (), 100, again, error));

@@ -23,28 +23,17 @@ namespace {
 // Small enough that an iteration takes a few tens of milliseconds.
 const std::string kSmall = " -validation_shapes 2 -validation_pairs 2 -validation_rows 20 -points 48 -pairs 2";
 
-class TrainAppTest : public ::testing::Test
+class TrainAppTest : public test::ProgramTest
 {
 protected:
+  TrainAppTest () : ProgramTest (TRAIN_APP, "test_train_app") {}
+
   void
   SetUp () override
   {
-    root_ = directory_.path ();
     ASSERT_FALSE (root_.empty ());
     test::icosphere (2, sphere_, triangles_);
     folder_ = test::writeRemeshed (root_, sphere_, triangles_).string ();
-  }
-
-  test::RunResult
-  run (const std::string& args) const
-  {
-    return test::runProgram (TRAIN_APP, args, root_.string ());
-  }
-
-  void
-  expectFailure (const std::string& args, const std::string& reason) const
-  {
-    test::expectOneLineFailure (run (args), reason, args);
   }
 
   /** \brief Starts the program in the background; its process id. */
@@ -69,14 +58,6 @@ protected:
     return WIFEXITED (status) ? WEXITSTATUS (status) : 128 + WTERMSIG (status);
   }
 
-  std::string
-  path (const std::string& name) const
-  {
-    return (root_ / name).string ();
-  }
-
-  test::TemporaryDirectory directory_{"test_train_app"};
-  fs::path root_;
   std::string folder_;
   test::Cloud sphere_;
   test::Triangles triangles_;

@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <numeric>
@@ -184,7 +183,7 @@ TEST (ZoomOut, KeepsTheIdentityAndRefinesASymmetry)
   EXPECT_LT (after, 0.25);
 }
 
-TEST (ZoomOut, FullScheduleOn5000PointsIsTimed)
+TEST (ZoomOut, ThreadCountDoesNotChangeTheMap)
 {
   Cloud cloud;
   Triangles triangles;
@@ -201,13 +200,8 @@ TEST (ZoomOut, FullScheduleOn5000PointsIsTimed)
     options.threads = threads;
     std::vector<int>& map = maps[threads - 1];
     map = start;
-    const auto begin = std::chrono::steady_clock::now ();
     std::string error;
     ASSERT_TRUE (zoomOut (basis, basis, options, map, error)) << error;
-    // Measured: 1.1 s on 1 thread, 1.3 s on 2 while another job held a core.
-    std::cout << "ZoomOut 20 -> 100 step 5 on " << n << " x " << n << " points, " << threads
-              << " thread(s): " << std::chrono::duration<double> (std::chrono::steady_clock::now () - begin).count ()
-              << " s\n";
   }
   // Threads split the products' output, not their sums: the maps agree (up to rounding ties).
   int same = 0;
