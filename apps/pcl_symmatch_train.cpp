@@ -353,13 +353,16 @@ main (int argc, char** argv)
                                  "iterations");
   LossValues sum;
   int summed = 0;
+  double step_seconds = 0.0;  // in this process, steps alone
   bool out_of_time = false;
   while (trainer.getIteration () < std::uint64_t (iterations) && !stop_signal && !out_of_time) {
     LossValues values;
+    const auto step_start = std::chrono::steady_clock::now ();
     if (!trainer.step (values, error)) {
       print_error ("%s\n", error.c_str ());
       return 1;
     }
+    step_seconds += std::chrono::duration<double> (std::chrono::steady_clock::now () - step_start).count ();
     sum.total += values.total;
     sum.nn += values.nn;
     sum.regularizer += values.regularizer;
@@ -383,6 +386,11 @@ main (int argc, char** argv)
   }
   if (!writeBest ())
     return 1;
+  const std::uint64_t done = trainer.getIteration () - first;
+  if (done > 0)
+    print_info ("%llu iterations in %.0f s: %.3f s each, the steps alone %.3f s (%.1f GFLOP/s)\n",
+                (unsigned long long)done, elapsed () - seconds_before, (elapsed () - seconds_before) / double (done),
+                step_seconds / double (done), trainer.getStepFlops () * double (done) / step_seconds * 1e-9);
   print_info ("best validation error %.4f (x100: %.2f) at iteration %llu; wrote %s\n", trainer.getBestError (),
               100.0 * trainer.getBestError (), (unsigned long long)trainer.getBestIteration (), output.c_str ());
   if (stop_signal) {

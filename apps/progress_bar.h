@@ -12,7 +12,8 @@ namespace symmatch {
 namespace program {
 
 /** \brief Redraws "[#####     ] 12/380 what, 3.2/s, ETA 1m54s" in place on a terminal;
- * elsewhere (a log file) it prints a line at every tenth of the way, so logs stay short.
+ * elsewhere (a log file) it prints a line at every tenth of the way and at least once a
+ * minute, so logs stay short and a long run still shows it is alive.
  */
 class ProgressBar
 {
@@ -28,9 +29,10 @@ public:
   {
     const double elapsed = std::chrono::duration<double> (std::chrono::steady_clock::now () - start_).count ();
     const std::size_t tenth = total_ ? done * 10 / total_ : 10;
-    if (!terminal_ && tenth == last_tenth_ && done != total_)
+    if (!terminal_ && tenth == last_tenth_ && done != total_ && elapsed < last_print_ + 60.0)
       return;
     last_tenth_ = tenth;
+    last_print_ = elapsed;
     constexpr int width = 30;
     const int filled = total_ ? int (width * done / total_) : width;
     const double rate = elapsed > 0.0 ? double (done) / elapsed : 0.0;
@@ -63,6 +65,7 @@ private:
   std::chrono::steady_clock::time_point start_;
   bool terminal_;
   std::size_t last_tenth_ = std::size_t (-1);
+  double last_print_ = 0.0;  // seconds since start
 };
 
 }  // namespace program

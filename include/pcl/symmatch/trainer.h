@@ -89,6 +89,13 @@ public:
     return options_;
   }
 
+  /** \brief Flops of the matrix products of one step (TrainingStep::stepFlops), for rates. */
+  double
+  getStepFlops () const
+  {
+    return step_.stepFlops (std::size_t (options_.pairs), std::size_t (options_.points));
+  }
+
   /** \brief Records the validation error of the current model; keeps a copy of the model
    * when it is the lowest so far. Returns true when it is.
    */
