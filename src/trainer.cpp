@@ -95,6 +95,21 @@ Trainer::Trainer (const TrainerOptions& options, const PointNetConfig& config, c
     options_.threads = omp_get_max_threads ();
   model_.getNetwork ().initialize (options.seed);
   model_.getNetwork ().setNumberOfThreads (options_.threads);
+  end_pair_ = std::size_t (options_.pairs);
+}
+
+bool
+Trainer::setDataParallel (int rank, int size, BatchReducer<float> reduce, std::string& error)
+{
+  if (size < 1 || rank < 0 || rank >= size || size > options_.pairs) {
+    error = "rank " + std::to_string (rank) + " of " + std::to_string (size) +
+            " processes: needs 0 <= rank < processes <= pairs (" + std::to_string (options_.pairs) + ")";
+    return false;
+  }
+  first_pair_ = std::size_t (rank) * std::size_t (options_.pairs) / std::size_t (size);
+  end_pair_ = std::size_t (rank + 1) * std::size_t (options_.pairs) / std::size_t (size);
+  step_.setDataParallel (first_pair_, std::size_t (options_.pairs), std::move (reduce));
+  return true;
 }
 
 bool
@@ -128,6 +143,7 @@ Trainer::step (LossValues& values, std::string& error)
     error = "no training shapes";
     return false;
   }
+  // Every process draws every pair, so that all draw the same random stream.
   std::vector<TrainingPair<float>> batch (std::size_t (options_.pairs));
   for (TrainingPair<float>& pair : batch) {
     const std::size_t x = random_.uniformIndex (shapes_.size ());
@@ -139,6 +155,8 @@ Trainer::step (LossValues& values, std::string& error)
       return false;
     }
   }
+  batch.erase (batch.begin () + std::ptrdiff_t (end_pair_), batch.end ());
+  batch.erase (batch.begin (), batch.begin () + std::ptrdiff_t (first_pair_));
   if (!step_.step (batch, adam_, values) || !std::isfinite (values.total)) {
     error = "training step " + std::to_string (iteration_ + 1) + " failed (non-finite loss or gradient)";
     return false;

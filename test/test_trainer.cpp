@@ -4,12 +4,14 @@
 #include <pcl/symmatch/trainer.h>
 
 #include "temporary_directory.h"
+#include "thread_sum.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <thread>
 
 using namespace pcl::symmatch;
 
@@ -108,6 +110,62 @@ TEST_F (TrainerTest, ResumedRunEqualsTheUninterruptedRunBitForBit)
         << objectiveName (objective);
     EXPECT_EQ (resumed.serializeState (), whole->serializeState ()) << objectiveName (objective);
   }
+}
+
+TEST_F (TrainerTest, DataParallelRunTakesTheStepsOfOneProcess)
+{
+  for (Objective objective : {Objective::SUP, Objective::UNSUP}) {
+    TrainerOptions options = options_;
+    options.loss.objective = objective;
+    options.loss.gamma = defaultGamma (objective);
+    options.loss.comm_rows = 32;
+    options.pairs = 3;  // split 1 + 2: the shares need not be equal
+    options.threads = 1;
+    Trainer single (options, smallNetwork (), InputNormalization ());
+    std::string error;
+    ASSERT_TRUE (single.setShapes (shapes (), error)) << error;
+    LossValues single_values;
+    ASSERT_TRUE (single.step (single_values, error)) << error;
+    const double single_losses[1] = {single_values.total};
+    double losses[2] = {0, 0};
+
+    test::ThreadSum<float> sum (2);
+    std::vector<std::unique_ptr<Trainer>> ranks;
+    for (int rank = 0; rank < 2; ++rank) {
+      ranks.push_back (std::make_unique<Trainer> (options, smallNetwork (), InputNormalization ()));
+      ASSERT_TRUE (ranks.back ()->setShapes (shapes (), error)) << error;
+      ASSERT_TRUE (ranks.back ()->setDataParallel (
+          rank, 2, [&sum, rank] (float* values, std::size_t count) { sum.sum (rank, values, count); }, error))
+          << error;
+    }
+    std::vector<std::thread> threads;
+    for (int rank = 0; rank < 2; ++rank)
+      threads.emplace_back ([&, rank] {
+        LossValues values;
+        std::string step_error;
+        for (int s = 0; s < 4; ++s) {
+          EXPECT_TRUE (ranks[rank]->step (values, step_error)) << step_error;
+          if (s == 0)
+            losses[rank] = values.total;
+        }
+      });
+    for (std::thread& thread : threads)
+      thread.join ();
+    // Both processes hold the same model and report the losses of the whole batch. (The
+    // parameters themselves drift from the one-process run's: Adam's first steps move each
+    // by about +-lr whatever the gradient's size, so rounding-level differences in tiny
+    // gradients show up at lr scale. test_training_step compares the gradients.)
+    EXPECT_EQ (ranks[0]->getModel ().getNetwork ().getParameters (),
+               ranks[1]->getModel ().getNetwork ().getParameters ())
+        << objectiveName (objective);
+    EXPECT_EQ (ranks[0]->getModel ().getNetwork ().getBuffers (), ranks[1]->getModel ().getNetwork ().getBuffers ());
+    EXPECT_NEAR (losses[0], single_losses[0], 1e-4 * single_losses[0]) << objectiveName (objective);
+    EXPECT_EQ (losses[0], losses[1]);
+  }
+  std::string error;
+  Trainer trainer (options_, smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (trainer.setDataParallel (0, 3, {}, error));  // 2 pairs for 3 processes
+  EXPECT_FALSE (trainer.setDataParallel (2, 2, {}, error));
 }
 
 TEST_F (TrainerTest, TheLossFallsAndTheBestModelIsKept)

@@ -1,4 +1,5 @@
 #include "gradient_check.h"
+#include "thread_sum.h"
 
 #include <pcl/symmatch/input_normalization.h>
 #include <pcl/symmatch/synthetic_figure.h>
@@ -7,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <thread>
 
 using namespace pcl::symmatch;
 using pcl::symmatch::test::expectGradientMatches;
@@ -104,6 +106,55 @@ TEST (TrainingStep, UnsupervisedGradientMatchesFiniteDifferences)
 TEST (TrainingStep, SampledUnsupervisedGradientMatchesFiniteDifferences)
 {
   checkEndToEndGradient (Objective::UNSUP, 3);
+}
+
+TEST (TrainingStep, DataParallelGradientsEqualTheWholeBatchGradient)
+{
+  // Three pairs: process 0 takes the first, process 1 the other two.
+  std::vector<TrainingPair<double>> batch = smallBatch ();
+  batch.push_back (smallBatch ()[0]);
+  batch.back ().x *= 1.5;
+  for (Objective objective : {Objective::NN, Objective::NN_NNSYM, Objective::SUP, Objective::UNSUP}) {
+    LossOptions options;
+    options.objective = objective;
+    options.gamma = 0.7;
+    options.comm_rows = 3;
+    PointNet<double> whole_network (tinyConfig ());
+    whole_network.initialize (2);
+    TrainingStep<double> whole (whole_network, options, 3);
+    LossValues expected;
+    ASSERT_TRUE (whole.computeGradients (batch, expected));
+
+    test::ThreadSum<double> sum (2);
+    std::vector<PointNet<double>> networks (2, PointNet<double> (tinyConfig ()));
+    std::vector<LossValues> values (2);
+    std::vector<std::thread> threads;
+    for (int rank = 0; rank < 2; ++rank) {
+      networks[rank].initialize (2);
+      threads.emplace_back ([&, rank] {
+        TrainingStep<double> step (networks[rank], options, 3);
+        step.setDataParallel (rank == 0 ? 0 : 1, 3, [&sum, rank] (double* v, std::size_t n) { sum.sum (rank, v, n); });
+        const std::vector<TrainingPair<double>> share (batch.begin () + (rank == 0 ? 0 : 1),
+                                                       batch.begin () + (rank == 0 ? 1 : 3));
+        EXPECT_TRUE (step.computeGradients (share, values[rank]));
+      });
+    }
+    for (std::thread& thread : threads)
+      thread.join ();
+    const std::vector<double>& reference = whole_network.getGradients ();
+    double largest = 0.0, worst = 0.0;
+    for (std::size_t i = 0; i < reference.size (); ++i) {
+      largest = std::max (largest, std::abs (reference[i]));
+      worst = std::max (worst, std::abs (networks[0].getGradients ()[i] - reference[i]));
+    }
+    EXPECT_LT (worst, 1e-12 * largest) << objectiveName (objective);
+    EXPECT_EQ (networks[0].getGradients (), networks[1].getGradients ());
+    // The batch-norm running statistics are the whole batch's too.
+    for (std::size_t i = 0; i < whole_network.getBuffers ().size (); ++i)
+      EXPECT_NEAR (networks[1].getBuffers ()[i], whole_network.getBuffers ()[i], 1e-12) << i;
+    EXPECT_NEAR (values[0].total, expected.total, 1e-12 * expected.total) << objectiveName (objective);
+    EXPECT_EQ (values[0].total, values[1].total);
+  }
 }
 
 TEST (TrainingStep, TotalsWeighTheTermsAsTheMethodSays)

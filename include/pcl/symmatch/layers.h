@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 
+#include <functional>
+
 namespace pcl {
 namespace symmatch {
 
@@ -62,7 +64,16 @@ struct BatchNormCache
   MatrixT<Scalar> activation;  // relu(scale * normalized + shift)
   VectorT<Scalar> mean, var;   // batch mean and biased batch variance
   VectorT<Scalar> inv_std;
+  Scalar rows = 0;  // the rows the statistics are over: the whole batch, all processes
 };
+
+/** \brief Sums count values over the processes of a data-parallel run, in place, so that
+ * each process gets the totals. Batch norm calls it on its per-channel sums, so that every
+ * process normalises with the statistics of the whole batch; empty (the default) in a
+ * single process.
+ */
+template <typename Scalar>
+using BatchReducer = std::function<void (Scalar* values, std::size_t count)>;
 
 /** \brief PyTorch's batch-norm constants. */
 constexpr double kBatchNormEps = 1e-5;
@@ -93,7 +104,7 @@ linearBackward (const MatrixT<Scalar>& x, const MatrixT<Scalar>& dz, const Linea
 template <typename Scalar>
 void
 batchNormReluForward (const Eigen::Map<const VectorT<Scalar>>& bias, const BatchNormView<Scalar>& bn,
-                      BatchNormCache<Scalar>& cache, int threads);
+                      BatchNormCache<Scalar>& cache, int threads, const BatchReducer<Scalar>& reduce = {});
 
 /** \brief Inference batch norm of z + bias with running statistics, then ReLU, in place. */
 template <typename Scalar>
@@ -110,7 +121,7 @@ batchNormReluInference (MatrixT<Scalar>& z, const Eigen::Map<const VectorT<Scala
 template <typename Scalar>
 void
 batchNormReluBackward (BatchNormCache<Scalar>& cache, const BatchNormView<Scalar>& bn, BatchNormGrad<Scalar>& grad,
-                       int threads);
+                       int threads, const BatchReducer<Scalar>& reduce = {});
 
 /** \brief running = (1 - momentum) running + momentum batch, with the unbiased variance. */
 template <typename Scalar>

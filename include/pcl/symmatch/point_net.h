@@ -134,6 +134,17 @@ public:
     return threads_;
   }
 
+  /** \brief Data-parallel training: each process runs forward and backward on its part of
+   * the batch, and reduce adds the batch-norm sums of all processes, so that every process
+   * normalises with the statistics of the whole batch, as one process with the whole batch
+   * would. Empty (the default): one process.
+   */
+  void
+  setBatchReducer (BatchReducer<Scalar> reduce)
+  {
+    reduce_ = std::move (reduce);
+  }
+
   /** \brief Inference on one cloud (points x 3) with running batch-norm statistics, on the
    * given number of threads; keeps no intermediate results. Returns false (PCL_ERROR) on an
    * empty or non-finite cloud.
@@ -199,6 +210,7 @@ private:
   LayerSlots output_slots_;
   std::vector<Scalar> parameters_, gradients_, buffers_;
   int threads_ = 1;
+  BatchReducer<Scalar> reduce_;
 };
 
 }  // namespace symmatch

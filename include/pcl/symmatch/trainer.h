@@ -66,6 +66,14 @@ public:
   bool
   setShapes (std::vector<TrainingShape> shapes, std::string& error);
 
+  /** \brief Data-parallel training over size processes, this one being rank: every process
+   * draws the whole batch alike, trains on its share of the pairs, and reduce adds values
+   * over the processes (TrainingStep::setDataParallel), so that all of them take the step one
+   * process would take with the whole batch. Needs at least as many pairs as processes.
+   */
+  bool
+  setDataParallel (int rank, int size, BatchReducer<float> reduce, std::string& error);
+
   /** \brief One iteration; values gets the batch's losses. */
   bool
   step (LossValues& values, std::string& error);
@@ -140,6 +148,7 @@ private:
   Adam<float> adam_;
   Random random_;  // draws the pairs, their points and their augmentation
   std::vector<TrainingShape> shapes_;
+  std::size_t first_pair_ = 0, end_pair_ = 0;  // this process's share of the batch
   std::uint64_t iteration_ = 0;
   double best_error_ = std::numeric_limits<double>::infinity ();
   std::uint64_t best_iteration_ = 0;

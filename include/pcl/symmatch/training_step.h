@@ -91,6 +91,22 @@ public:
   {
     return options_;
   }
+
+  /** \brief Data-parallel training: the batches given to this process are pairs
+   * [first_pair, first_pair + size) of global batches of global_pairs pairs, and reduce adds
+   * values over all processes. The loss is then the mean over the global batch, the
+   * network's batch norm uses the whole batch's statistics (PointNet::setBatchReducer, set
+   * here too) and the gradients are summed over the processes, so that every process takes
+   * the step one process with the whole batch would take.
+   */
+  void
+  setDataParallel (std::size_t first_pair, std::size_t global_pairs, BatchReducer<Scalar> reduce)
+  {
+    first_pair_ = first_pair;
+    global_pairs_ = global_pairs;
+    reduce_ = reduce;
+    network_.setBatchReducer (std::move (reduce));
+  }
   Random&
   getRandom ()
   {
@@ -111,6 +127,8 @@ private:
   PointNet<Scalar>& network_;
   LossOptions options_;
   Random random_;
+  std::size_t first_pair_ = 0, global_pairs_ = 0;  // 0: the batch is the whole batch
+  BatchReducer<Scalar> reduce_;
   // Kept from step to step: the n x n maps are too large for the allocator to recycle, and
   // fresh pages cost more than the arithmetic on them.
   typename PointNet<Scalar>::Tape tape_;

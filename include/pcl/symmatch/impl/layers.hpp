@@ -37,24 +37,37 @@ linearBackward (const MatrixT<Scalar>& x, const MatrixT<Scalar>& dz, const Linea
 template <typename Scalar>
 void
 batchNormReluForward (const Eigen::Map<const VectorT<Scalar>>& bias, const BatchNormView<Scalar>& bn,
-                      BatchNormCache<Scalar>& cache, int threads)
+                      BatchNormCache<Scalar>& cache, int threads, const BatchReducer<Scalar>& reduce)
 {
   const Eigen::Index rows = cache.normalized.rows (), channels = cache.normalized.cols ();
   cache.activation.resize (rows, channels);
   cache.mean.resize (channels);
   cache.var.resize (channels);
   cache.inv_std.resize (channels);
+  // Sums then means, in two passes (mean, then squared deviations) so that the variance has
+  // no cancellation; between the passes the sums of all processes are added.
+  VectorT<Scalar> sums (channels + 1);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (Eigen::Index c = 0; c < channels; ++c)
+    sums[c] = cache.normalized.col (c).sum ();
+  sums[channels] = Scalar (rows);
+  if (reduce)
+    reduce (sums.data (), std::size_t (channels + 1));
+  cache.rows = sums[channels];
+  const VectorT<Scalar> mean = sums.head (channels) / cache.rows;
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (Eigen::Index c = 0; c < channels; ++c)
+    cache.var[c] = (cache.normalized.col (c).array () - mean[c]).square ().sum ();
+  if (reduce)
+    reduce (cache.var.data (), std::size_t (channels));
+  cache.var /= cache.rows;
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (Eigen::Index c = 0; c < channels; ++c) {
     auto column = cache.normalized.col (c).array ();
-    // Two passes (mean, then squared deviations) so the variance has no cancellation.
-    const Scalar mean = column.mean ();
-    const Scalar var = (column - mean).square ().mean ();
-    const Scalar inv_std = Scalar (1) / std::sqrt (var + Scalar (kBatchNormEps));
-    column = (column - mean) * inv_std;
+    const Scalar inv_std = Scalar (1) / std::sqrt (cache.var[c] + Scalar (kBatchNormEps));
+    column = (column - mean[c]) * inv_std;
     cache.activation.col (c).array () = (bn.scale[c] * column + bn.shift[c]).max (Scalar (0));
-    cache.mean[c] = mean + bias[c];
-    cache.var[c] = var;
+    cache.mean[c] = mean[c] + bias[c];
     cache.inv_std[c] = inv_std;
   }
 }
@@ -77,17 +90,17 @@ batchNormReluInference (MatrixT<Scalar>& z, const Eigen::Map<const VectorT<Scala
 template <typename Scalar>
 void
 batchNormReluBackward (BatchNormCache<Scalar>& cache, const BatchNormView<Scalar>& bn, BatchNormGrad<Scalar>& grad,
-                       int threads)
+                       int threads, const BatchReducer<Scalar>& reduce)
 {
   const Eigen::Index rows = cache.normalized.rows (), channels = cache.normalized.cols ();
-  const Scalar inv_rows = Scalar (1) / Scalar (rows);
+  // Through the ReLU: zero where the forward pass clipped (recomputed as it was computed).
+  // Plain loops: omp simd lets the compiler vectorise the masked sums.
+  VectorT<Scalar> sums (2 * channels);  // sum dy, then sum dy * xhat, per channel
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (Eigen::Index c = 0; c < channels; ++c) {
-    Scalar* xhat = cache.normalized.col (c).data ();
+    const Scalar* xhat = cache.normalized.col (c).data ();
     const Scalar* d_act = cache.activation.col (c).data ();
     const Scalar scale = bn.scale[c], shift = bn.shift[c];
-    // Through the ReLU: zero where the forward pass clipped (recomputed as it was computed).
-    // Plain loops: omp simd lets the compiler vectorise the masked sums.
     Scalar sum_dy = 0, sum_dy_xhat = 0;
 #pragma omp simd reduction(+ : sum_dy, sum_dy_xhat)
     for (Eigen::Index i = 0; i < rows; ++i) {
@@ -96,10 +109,22 @@ batchNormReluBackward (BatchNormCache<Scalar>& cache, const BatchNormView<Scalar
       sum_dy += dy;
       sum_dy_xhat += dy * xhat[i];
     }
+    // This process's share of the parameter gradients; the processes add their gradients later.
     grad.shift[c] += sum_dy;
     grad.scale[c] += sum_dy_xhat;
+    sums[c] = sum_dy;
+    sums[channels + c] = sum_dy_xhat;
+  }
+  if (reduce)
+    reduce (sums.data (), std::size_t (2 * channels));
+  const Scalar inv_rows = Scalar (1) / cache.rows;
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (Eigen::Index c = 0; c < channels; ++c) {
+    Scalar* xhat = cache.normalized.col (c).data ();
+    const Scalar* d_act = cache.activation.col (c).data ();
+    const Scalar scale = bn.scale[c], shift = bn.shift[c];
     const Scalar factor = scale * cache.inv_std[c];
-    const Scalar mean_dy = inv_rows * sum_dy, mean_dy_xhat = inv_rows * sum_dy_xhat;
+    const Scalar mean_dy = inv_rows * sums[c], mean_dy_xhat = inv_rows * sums[channels + c];
 #pragma omp simd
     for (Eigen::Index i = 0; i < rows; ++i) {
       const Scalar d = d_act[i];
@@ -113,7 +138,7 @@ template <typename Scalar>
 void
 updateRunningStats (const BatchNormCache<Scalar>& cache, BatchNormStats<Scalar>& running)
 {
-  const Scalar rows = Scalar (cache.normalized.rows ());
+  const Scalar rows = cache.rows;
   const Scalar unbiased = rows > Scalar (1) ? rows / (rows - Scalar (1)) : Scalar (1);
   const Scalar m = Scalar (kBatchNormMomentum);
   running.mean = (Scalar (1) - m) * running.mean + m * cache.mean;

@@ -225,7 +225,7 @@ PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Ta
   const auto activate = [&] (const LayerSlots& s, Matrix& z, BatchNormCache<Scalar>* cache) -> const Matrix* {
     const LinearView<Scalar> layer = linear (s);
     if (cache) {
-      batchNormReluForward (layer.bias, batchNorm (s), *cache, threads);
+      batchNormReluForward (layer.bias, batchNorm (s), *cache, threads, reduce_);
       return &cache->activation;
     }
     batchNormReluInference (z, layer.bias, batchNorm (s),
@@ -306,7 +306,7 @@ PointNet<Scalar>::backward (Tape& tape, const Matrix& d_embedding, Matrix* d_poi
   const int clouds = int (offsets.size ()) - 1;
   const auto backward_hidden = [&] (const LayerSlots& s, BatchNormCache<Scalar>& cache) -> Matrix& {
     BatchNormGrad<Scalar> bn_grad = batchNormGrad (s);
-    batchNormReluBackward (cache, batchNorm (s), bn_grad, threads_);
+    batchNormReluBackward (cache, batchNorm (s), bn_grad, threads_, reduce_);
     return cache.normalized;
   };
 

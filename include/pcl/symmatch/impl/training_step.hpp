@@ -37,6 +37,11 @@ TrainingStep<Scalar>::checkBatch (const std::vector<TrainingPair<Scalar>>& batch
     PCL_ERROR ("[pcl::symmatch::TrainingStep] the batch has no pair\n");
     return false;
   }
+  if (global_pairs_ > 0 && first_pair_ + batch.size () > global_pairs_) {
+    PCL_ERROR ("[pcl::symmatch::TrainingStep] pairs %zu to %zu are beyond the global batch of %zu\n", first_pair_,
+               first_pair_ + batch.size () - 1, global_pairs_);
+    return false;
+  }
   if (!(options_.tau > 0) || !std::isfinite (options_.tau) || !std::isfinite (options_.gamma) || options_.gamma < 0 ||
       options_.flip_axis < 0 || options_.flip_axis > 2) {
     PCL_ERROR ("[pcl::symmatch::TrainingStep] tau must be positive, gamma non-negative and the flip axis 0, 1 or 2\n");
@@ -93,10 +98,16 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
   network_.zeroGradients ();
   if (!network_.forward (points, offsets, tape_))
     return false;
+  // One seed per pair of the global batch, drawn by every process alike, so that a pair's
+  // sampled rows do not depend on how the batch is split over processes.
+  const std::size_t global_pairs = global_pairs_ > 0 ? global_pairs_ : batch.size ();
+  std::vector<std::uint64_t> seeds (global_pairs);
+  for (std::uint64_t& seed : seeds)
+    seed = random_.next ();
 
   const int threads = network_.getNumberOfThreads ();
   const Scalar tau = Scalar (options_.tau), gamma = Scalar (options_.gamma);
-  const Scalar weight = Scalar (1) / Scalar (batch.size ());  // the batch loss is the mean over pairs
+  const Scalar weight = Scalar (1) / Scalar (global_pairs);  // the batch loss is the mean over pairs
   const Matrix& embedding = tape_.embedding;
   Matrix& d_embedding = d_embedding_;
   d_embedding.setZero (embedding.rows (), embedding.cols ());
@@ -146,7 +157,7 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
           rows[i] = i;
       }
       else
-        rows = random_.sampleWithoutReplacement (n, options_.comm_rows);
+        rows = Random (seeds[first_pair_ + p]).sampleWithoutReplacement (n, options_.comm_rows);
       Matrix phi_xf_rows (rows.size (), phi_x.cols ());
       for (std::size_t k = 0; k < rows.size (); ++k)
         phi_xf_rows.row (k) = phi[1].row (rows[k]);
@@ -170,8 +181,16 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
     values.nn += double (weight * nn);
     values.regularizer += double (weight * regularizer);
   }
-  values.total = values.nn + options_.gamma * values.regularizer;
   network_.backward (tape_, d_embedding);
+  if (reduce_) {
+    std::vector<Scalar>& gradients = network_.getGradients ();
+    reduce_ (gradients.data (), gradients.size ());
+    Scalar losses[2] = {Scalar (values.nn), Scalar (values.regularizer)};
+    reduce_ (losses, 2);
+    values.nn = double (losses[0]);
+    values.regularizer = double (losses[1]);
+  }
+  values.total = values.nn + options_.gamma * values.regularizer;
   return true;
 }
 
