@@ -1,5 +1,6 @@
 // Trains the embedding network on a benchmark's training shapes (or your own), with
 // validation, the best model kept, checkpoints and exact resume (doc/training.md).
+#include "processes.h"
 #include "program_support.h"
 #include "progress_bar.h"
 
@@ -154,6 +155,13 @@ writePlots (const std::string& prefix, const std::vector<LogRow>& rows)
 int
 main (int argc, char** argv)
 {
+  const program::Processes processes (argc, argv);
+  if (processes.isUnsupported ()) {
+    print_error ("started by mpirun, but this program was built without MPI\n");
+    return 1;
+  }
+  if (!processes.isMain ())
+    pcl::console::setVerbosityLevel (pcl::console::L_ERROR);  // one process speaks
   std::vector<std::string> files;
   const int status = program::parseArguments (argc, argv,
                                               {"-data",
@@ -291,7 +299,9 @@ main (int argc, char** argv)
   PointNetConfig config;
   config.embedding_size = k;
   Trainer trainer (options, config, normalization);
-  if (!trainer.setShapes (std::move (training), error)) {
+  if (!trainer.setShapes (std::move (training), error) ||
+      (processes.getSize () > 1 &&
+       !trainer.setDataParallel (processes.getRank (), processes.getSize (), processes.getReducer (), error))) {
     print_error ("%s\n", error.c_str ());
     return 1;
   }
@@ -316,7 +326,8 @@ main (int argc, char** argv)
                 (unsigned long long)trainer.getIteration (), trainer.getBestError (),
                 (unsigned long long)trainer.getBestIteration ());
   }
-  print_info ("training %s\n", trainer.getOptions ().describe ().c_str ());
+  print_info ("training %s, %d process%s\n", trainer.getOptions ().describe ().c_str (), processes.getSize (),
+              processes.getSize () > 1 ? "es" : "");
 
   std::signal (SIGINT, onSignal);
   std::signal (SIGTERM, onSignal);
@@ -326,6 +337,8 @@ main (int argc, char** argv)
     return seconds_before + std::chrono::duration<double> (std::chrono::steady_clock::now () - start).count ();
   };
   const auto writeBest = [&] {
+    if (!processes.isMain ())
+      return true;
     const EmbeddingModel::Ptr best = trainer.getBestModel ();
     if (!saveModel (*best, output, error)) {
       print_error ("%s\n", error.c_str ());
@@ -334,6 +347,8 @@ main (int argc, char** argv)
     return true;
   };
   const auto validate = [&] (LogRow& row) {
+    if (!processes.isMain ())
+      return true;
     if (!validation.evaluate (trainer.getModel (), trainer.getOptions ().threads, row.validation, error)) {
       print_error ("%s\n", error.c_str ());
       return false;
@@ -341,6 +356,8 @@ main (int argc, char** argv)
     return !trainer.recordValidation (row.validation) || writeBest ();
   };
   const auto checkpoint = [&] {
+    if (!processes.isMain ())
+      return true;
     if (!saveCheckpoint (trainer, checkpoint_path, error)) {
       print_error ("%s\n", error.c_str ());
       return false;
@@ -354,13 +371,13 @@ main (int argc, char** argv)
   LossValues sum;
   int summed = 0;
   double step_seconds = 0.0;  // in this process, steps alone
-  bool out_of_time = false;
-  while (trainer.getIteration () < std::uint64_t (iterations) && !stop_signal && !out_of_time) {
+  bool out_of_time = false, stopped = false;
+  while (trainer.getIteration () < std::uint64_t (iterations) && !stopped && !out_of_time) {
     LossValues values;
     const auto step_start = std::chrono::steady_clock::now ();
     if (!trainer.step (values, error)) {
       print_error ("%s\n", error.c_str ());
-      return 1;
+      return processes.fail ();
     }
     step_seconds += std::chrono::duration<double> (std::chrono::steady_clock::now () - step_start).count ();
     sum.total += values.total;
@@ -368,21 +385,26 @@ main (int argc, char** argv)
     sum.regularizer += values.regularizer;
     ++summed;
     const std::uint64_t it = trainer.getIteration ();
-    out_of_time = minutes > 0 && elapsed () >= 60.0 * minutes;
-    const bool last = it == std::uint64_t (iterations) || out_of_time || stop_signal;
+    // The main process's clock decides, and a signal to any process stops all of them.
+    const int flags = processes.agree ((stop_signal ? 1 : 0) |
+                                       (processes.isMain () && minutes > 0 && elapsed () >= 60.0 * minutes ? 2 : 0));
+    stopped = flags & 1;
+    out_of_time = flags & 2;
+    const bool last = it == std::uint64_t (iterations) || out_of_time || stopped;
     if (it % std::uint64_t (validate_every) == 0 || it % std::uint64_t (checkpoint_every) == 0 || last) {
       LogRow row{it, sum.total / summed, sum.nn / summed, sum.regularizer / summed, NAN, elapsed ()};
       if ((it % std::uint64_t (validate_every) == 0 || last) && !validate (row))
-        return 1;
+        return processes.fail ();
       log.push_back (row);
       sum = LossValues ();
       summed = 0;
       if (!checkpoint ())
-        return 1;
+        return processes.fail ();
     }
     char status[96];
     std::snprintf (status, sizeof status, "loss %.4f, best validation %.4f", values.total, trainer.getBestError ());
-    progress.update (std::size_t (it - first), status);
+    if (processes.isMain ())
+      progress.update (std::size_t (it - first), status);
   }
   if (!writeBest ())
     return 1;
@@ -393,10 +415,12 @@ main (int argc, char** argv)
                 step_seconds / double (done), trainer.getStepFlops () * double (done) / step_seconds * 1e-9);
   print_info ("best validation error %.4f (x100: %.2f) at iteration %llu; wrote %s\n", trainer.getBestError (),
               100.0 * trainer.getBestError (), (unsigned long long)trainer.getBestIteration (), output.c_str ());
-  if (stop_signal) {
-    print_error ("stopped by signal %d at iteration %llu; the checkpoint is written, continue with -resume\n",
-                 int (stop_signal), (unsigned long long)trainer.getIteration ());
-    return 128 + stop_signal;
+  if (stopped) {
+    const int signal = stop_signal ? int (stop_signal) : SIGTERM;  // another process got it
+    if (processes.isMain ())
+      print_error ("stopped by signal %d at iteration %llu; the checkpoint is written, continue with -resume\n", signal,
+                   (unsigned long long)trainer.getIteration ());
+    return 128 + signal;
   }
   return 0;
 }

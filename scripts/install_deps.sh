@@ -10,6 +10,7 @@ PACKAGES=(
   # PCL's CMake config finds VTK, whose config finds MPI (C): listed explicitly although
   # libvtk9-dev already depends on it, so that a change there cannot break our configure.
   mpi-default-dev
+  mpi-default-bin  # mpirun: data-parallel training and its test
   libspectra-dev  # header-only eigensolver on top of Eigen
 )
 LOG="${SYMMATCH_DEPS_LOG:-${TMPDIR:-/tmp}/pcl_symmatch_install_deps.log}"

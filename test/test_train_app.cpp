@@ -147,6 +147,35 @@ TEST_F (TrainAppTest, SigkillAtRandomMomentsNeverLeavesABrokenCheckpoint)
   EXPECT_TRUE (started);
 }
 
+TEST_F (TrainAppTest, TwoMpiProcessesTakeTheStepsOfOneProcess)
+{
+  if (std::system ("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP () << "no mpirun (Debian's mpi-default-bin): skipped";
+  const std::string args =
+      "-folder " + folder_ + kSmall + " -iterations 3 -checkpoint_every 1 -validate_every 3 -threads 1 ";
+  const test::RunResult one = run (args + path ("one.model"));
+  ASSERT_EQ (one.status, 0) << one.errors;
+  const test::RunResult two =
+      test::runProgram ("mpirun --allow-run-as-root --oversubscribe -np 2 " + std::string (TRAIN_APP),
+                        args + path ("two.model"), root_.string ());
+  ASSERT_EQ (two.status, 0) << two.errors;
+  EXPECT_NE (two.output.find ("2 processes"), std::string::npos) << two.output;
+  // Each row's mean loss agrees up to the order in which the processes' sums were added.
+  std::stringstream a (test::readFile (path ("one.csv"))), b (test::readFile (path ("two.csv")));
+  std::string line_a, line_b;
+  std::getline (a, line_a);
+  std::getline (b, line_b);
+  int rows = 0;
+  while (std::getline (a, line_a) && std::getline (b, line_b)) {
+    const double loss_a = std::stod (line_a.substr (line_a.find (',') + 1));
+    const double loss_b = std::stod (line_b.substr (line_b.find (',') + 1));
+    EXPECT_NEAR (loss_a, loss_b, 1e-4 * loss_a) << line_a << " / " << line_b;
+    EXPECT_EQ (line_a.substr (0, line_a.find (',')), line_b.substr (0, line_b.find (',')));
+    ++rows;
+  }
+  EXPECT_EQ (rows, 3);
+}
+
 TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
 {
   const std::string folder = "-folder " + folder_ + kSmall + " ";
