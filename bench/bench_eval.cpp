@@ -73,29 +73,20 @@ BM_GeodesicAllSources (benchmark::State& state)
   state.counters["vertices"] = double (vertices.size ());
 }
 
+// The first 100 eigenpairs, of the mesh Laplacian (argument 1) or of the point-cloud
+// Laplacian of the vertices alone (argument 0).
 void
-BM_MeshBasis100 (benchmark::State& state)
+BM_Basis100 (benchmark::State& state)
 {
   pcl::PointCloud<pcl::PointXYZ> vertices;
   std::vector<Eigen::Vector3i> triangles;
   sphere (vertices, triangles);
+  if (state.range (0) == 0)
+    triangles.clear ();
   LaplacianBasis basis;
   std::string error;
   for (auto _ : state)
     if (!computeShapeBasis (vertices, triangles, 100, basis, error))
-      state.SkipWithError (error.c_str ());
-}
-
-void
-BM_CloudBasis100 (benchmark::State& state)
-{
-  pcl::PointCloud<pcl::PointXYZ> vertices;
-  std::vector<Eigen::Vector3i> triangles;
-  sphere (vertices, triangles);
-  LaplacianBasis basis;
-  std::string error;
-  for (auto _ : state)
-    if (!computeShapeBasis (vertices, {}, 100, basis, error))
       state.SkipWithError (error.c_str ());
 }
 
@@ -127,8 +118,7 @@ BM_ZoomOut (benchmark::State& state)
 
 }  // namespace
 
-BENCHMARK (BM_MeshBasis100)->Unit (benchmark::kMillisecond)->UseRealTime ();
-BENCHMARK (BM_CloudBasis100)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_Basis100)->Arg (1)->Arg (0)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_ZoomOut)->Arg (1)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_GeodesicSetup)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_GeodesicAllSources)->Unit (benchmark::kMillisecond)->UseRealTime ();
