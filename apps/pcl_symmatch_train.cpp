@@ -49,6 +49,8 @@ printUsage (const char* program)
               "  -tau F                soft-map temperature (default 0.3)\n"
               "  -k N                  embedding size (default 20)\n"
               "  -lr F                 Adam learning rate (default 1e-4)\n"
+              "  -schedule S           constant (default, the paper's) or cosine: the rate falls from -lr\n"
+              "                        to 0 along a half cosine over -iterations\n"
               "  -pairs N              pairs per iteration (default 8)\n"
               "  -points N             points per cloud (default 3000)\n"
               "  -iterations N         iterations (default 10000)\n"
@@ -172,6 +174,7 @@ main (int argc, char** argv)
                                                "-tau",
                                                "-k",
                                                "-lr",
+                                               "-schedule",
                                                "-pairs",
                                                "-points",
                                                "-iterations",
@@ -199,10 +202,11 @@ main (int argc, char** argv)
   const std::string stem = output.size () > 6 && output.compare (output.size () - 6, 6, ".model") == 0
                                ? output.substr (0, output.size () - 6)
                                : output;
-  std::string objective = "sup", subsampling = "random";
+  std::string objective = "sup", subsampling = "random", schedule = "constant";
   std::string checkpoint_path = stem + ".checkpoint", log_path = stem + ".csv", plot_prefix = stem;
   parse_argument (argc, argv, "-objective", objective);
   parse_argument (argc, argv, "-subsampling", subsampling);
+  parse_argument (argc, argv, "-schedule", schedule);
   parse_argument (argc, argv, "-checkpoint", checkpoint_path);
   parse_argument (argc, argv, "-log", log_path);
   parse_argument (argc, argv, "-plot", plot_prefix);
@@ -241,6 +245,11 @@ main (int argc, char** argv)
     print_error ("-minutes must not be negative\n");
     return 1;
   }
+  if (schedule != "constant" && schedule != "cosine") {
+    print_error ("unknown schedule '%s' (constant or cosine)\n", schedule.c_str ());
+    return 1;
+  }
+  options.cosine_iterations = schedule == "cosine" ? std::uint64_t (iterations) : 0;
   options.loss.comm_rows = comm_rows;
   options.seed = std::uint64_t (seed);
   options.threads = threads;

@@ -52,7 +52,7 @@ TrainerOptions::describe () const
   return std::string ("objective ") + objectiveName (loss.objective) + ", gamma " + formatNumber (loss.gamma) +
          ", tau " + formatNumber (loss.tau) + ", comm_rows " + std::to_string (loss.comm_rows) + ", flip_axis " +
          std::to_string (loss.flip_axis) + ", pairs " + std::to_string (pairs) + ", points " + std::to_string (points) +
-         ", lr " + formatNumber (learning_rate) + ", subsampling " + subsamplingName (augmentation.subsampling) +
+         ", lr " + formatNumber (learning_rate) + ", cosine " + std::to_string (cosine_iterations) + ", subsampling " + subsamplingName (augmentation.subsampling) +
          ", noise " + formatNumber (augmentation.noise) + ", outliers " + formatNumber (augmentation.outliers) +
          ", rotation " + formatNumber (augmentation.rotation) + ", seed " + std::to_string (seed) + ", threads " +
          std::to_string (threads);
@@ -157,12 +157,24 @@ Trainer::step (LossValues& values, std::string& error)
   }
   batch.erase (batch.begin () + std::ptrdiff_t (end_pair_), batch.end ());
   batch.erase (batch.begin (), batch.begin () + std::ptrdiff_t (first_pair_));
+  adam_.setLearningRate (getLearningRate ());
   if (!step_.step (batch, adam_, values) || !std::isfinite (values.total)) {
     error = "training step " + std::to_string (iteration_ + 1) + " failed (non-finite loss or gradient)";
     return false;
   }
   ++iteration_;
   return true;
+}
+
+double
+Trainer::getLearningRate () const
+{
+  const std::uint64_t length = options_.cosine_iterations;
+  if (length == 0)
+    return options_.learning_rate;
+  if (iteration_ >= length)
+    return 0.0;
+  return options_.learning_rate * 0.5 * (1.0 + std::cos (M_PI * double (iteration_) / double (length)));
 }
 
 bool

@@ -185,6 +185,7 @@ TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
   expectFailure (folder + "-iterations 2 -lr 0.002 -resume " + path ("b.model"), "other options");
   expectFailure (folder + "-objective supervised " + path ("d.model"), "unknown objective 'supervised'");
   expectFailure (folder + "-subsampling grid " + path ("d.model"), "unknown subsampling 'grid'");
+  expectFailure (folder + "-schedule step " + path ("d.model"), "unknown schedule 'step'");
   expectFailure ("-folder " + folder_ + " -points 1 " + path ("d.model"), "-points must be at least 2");
   expectFailure (folder + "-points 10 " + path ("d.model"), "option -points given twice");
   expectFailure (folder + "-outliers 1 " + path ("d.model"), "outlier fraction");

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -246,6 +247,35 @@ TEST_F (TrainerTest, CheckpointsOfOtherRunsAndDamagedFilesAreRefused)
   EXPECT_NE (error.find ("cannot open"), std::string::npos) << error;
   // None of the refusals touched the trainer.
   EXPECT_EQ (fresh.serializeState (), before);
+}
+
+TEST_F (TrainerTest, CosineScheduleFallsFromTheLearningRateToZeroAndStops)
+{
+  TrainerOptions options = options_;
+  options.cosine_iterations = 4;
+  Trainer trainer (options, smallNetwork (), InputNormalization ());
+  std::string error;
+  ASSERT_TRUE (trainer.setShapes (shapes (), error)) << error;
+  const double expected[] = {1e-3, 1e-3 * (1 + std::sqrt (0.5)) / 2, 0.5e-3, 1e-3 * (1 - std::sqrt (0.5)) / 2, 0.0};
+  LossValues values;
+  for (int t = 0; t < 4; ++t) {
+    EXPECT_NEAR (trainer.getLearningRate (), expected[t], 1e-15) << "iteration " << t;
+    ASSERT_TRUE (trainer.step (values, error)) << error;
+  }
+  EXPECT_EQ (trainer.getLearningRate (), 0.0);
+  // Past the schedule's end the parameters stay where it left them.
+  const std::vector<float> at_end = trainer.getModel ().getNetwork ().getParameters ();
+  ASSERT_TRUE (trainer.step (values, error)) << error;
+  EXPECT_EQ (trainer.getModel ().getNetwork ().getParameters (), at_end);
+
+  // The first step is the constant schedule's; the second, at a smaller rate, is not.
+  EXPECT_EQ (trained (1, options)->getModel ().getNetwork ().getParameters (),
+             trained (1, options_)->getModel ().getNetwork ().getParameters ());
+  EXPECT_NE (trained (2, options)->getModel ().getNetwork ().getParameters (),
+             trained (2, options_)->getModel ().getNetwork ().getParameters ());
+  EXPECT_EQ (Trainer (options_, smallNetwork (), InputNormalization ()).getLearningRate (), 1e-3);
+  // A checkpoint of one schedule does not resume another.
+  EXPECT_NE (options.describe (), options_.describe ());
 }
 
 TEST_F (TrainerTest, ObjectivesThatNeedSymmetryRefuseShapesWithoutIt)

@@ -24,6 +24,12 @@ struct TrainerOptions
   int pairs = 8;
   int points = 3000;
   double learning_rate = 1e-4;
+  /** \brief 0 keeps the learning rate constant (the paper's schedule). Otherwise the rate of
+   * iteration t is learning_rate (1 + cos (pi t / cosine_iterations)) / 2, falling to 0 at
+   * t = cosine_iterations and staying there: a short run then ends on small steps instead of
+   * stopping wherever the constant rate's noise leaves it.
+   */
+  std::uint64_t cosine_iterations = 0;
   AugmentationOptions augmentation;
   std::uint64_t seed = 1;
   /** \brief Threads of the network (0: all cores). Part of the result: sums over threads
@@ -96,6 +102,10 @@ public:
   {
     return options_;
   }
+
+  /** \brief The learning rate of the next iteration (TrainerOptions::cosine_iterations). */
+  double
+  getLearningRate () const;
 
   /** \brief Flops of the matrix products of one step (TrainingStep::stepFlops), for rates. */
   double
