@@ -167,13 +167,12 @@ main (int argc, char** argv)
   parse_argument (argc, argv, "-curve", curve_path);
   parse_argument (argc, argv, "-svg", svg_path);
   program::DescriptorOptions descriptor_options;
-  parse_argument (argc, argv, "-normal_radius", descriptor_options.normal_radius);
-  parse_argument (argc, argv, "-fpfh_radius", descriptor_options.fpfh_radius);
-  parse_argument (argc, argv, "-shot_radius", descriptor_options.shot_radius);
   int noise_seed = 0, pair_limit = 0, threads;
-  parse_argument (argc, argv, "-noise_seed", noise_seed);
-  parse_argument (argc, argv, "-pairs", pair_limit);
-  if (!program::readThreads (argc, argv, threads))
+  if (!program::readOption (argc, argv, "-normal_radius", 0.0, descriptor_options.normal_radius) ||
+      !program::readOption (argc, argv, "-fpfh_radius", 0.0, descriptor_options.fpfh_radius) ||
+      !program::readOption (argc, argv, "-shot_radius", 0.0, descriptor_options.shot_radius) ||
+      !program::readOption (argc, argv, "-noise_seed", 0, noise_seed) ||
+      !program::readOption (argc, argv, "-pairs", 0, pair_limit) || !program::readThreads (argc, argv, threads))
     return 1;
   descriptor_options.threads = threads;
   bool zoomout;
@@ -197,10 +196,6 @@ main (int argc, char** argv)
   if (!(descriptor_options.normal_radius > 0) || !(descriptor_options.fpfh_radius > 0) ||
       !(descriptor_options.shot_radius > 0)) {
     print_error ("-normal_radius, -fpfh_radius and -shot_radius must be positive\n");
-    return 1;
-  }
-  if (pair_limit < 0 || noise_seed < 0) {
-    print_error ("-pairs and -noise_seed must not be negative\n");
     return 1;
   }
   if (!program::checkOutputFolder (csv_path) || !program::checkOutputFolder (curve_path) ||

@@ -38,15 +38,17 @@ main (int argc, char** argv)
   int points = 3000, seed = 1, pose_seed = 0;
   float max_angle = 0.9f;
   std::string symmetry_path;
-  parse_argument (argc, argv, "-points", points);
-  parse_argument (argc, argv, "-seed", seed);
-  parse_argument (argc, argv, "-pose", pose_seed);
-  parse_argument (argc, argv, "-max_angle", max_angle);
   parse_argument (argc, argv, "-symmetry", symmetry_path);
-  if (points < 1 || points > 10000000 || !(max_angle >= 0)) {
-    print_error ("-points must be in [1, 10^7] and -max_angle a non-negative number\n");
+  if (!program::readOption (argc, argv, "-points", 1, points) || !program::readOption (argc, argv, "-seed", 0, seed) ||
+      !program::readOption (argc, argv, "-pose", 0, pose_seed) ||
+      !program::readOption (argc, argv, "-max_angle", 0.0f, max_angle))
+    return 1;
+  if (points > 10000000) {
+    print_error ("-points must be at most 10^7, not %d\n", points);
     return 1;
   }
+  if (!program::checkOutputFolder (files[0]) || !program::checkOutputFolder (symmetry_path))
+    return 1;
   const SyntheticFigure figure{FigureProportions (), std::size_t (points), std::uint64_t (seed)};
   const FigurePose pose =
       pose_seed == 0 ? FigurePose () : FigurePose::randomPose (std::uint64_t (pose_seed), max_angle);

@@ -45,16 +45,15 @@ main (int argc, char** argv)
   parse_argument (argc, argv, "-map", map_path);
   parse_argument (argc, argv, "-colored", colored_path);
   parse_argument (argc, argv, "-truth", truth_path);
-  parse_argument (argc, argv, "-max_distance", max_distance);
-  if (find_argument (argc, argv, "-max_distance") >= 0 && !(max_distance >= 0)) {
-    print_error ("-max_distance must be a non-negative number\n");
+  if (!program::readOption (argc, argv, "-max_distance", 0.0f, max_distance))
     return 1;
-  }
   int threads;
   bool zoomout;
   ZoomOutOptions zoomout_options;
   if (!program::readThreads (argc, argv, threads) ||
       !program::readZoomOut (argc, argv, threads, zoomout, zoomout_options))
+    return 1;
+  if (!program::checkOutputFolder (map_path) || !program::checkOutputFolder (colored_path))
     return 1;
   const EmbeddingModel::Ptr model = program::loadDescriptorModel (model_path);
   if (!model)
@@ -62,13 +61,10 @@ main (int argc, char** argv)
 
   TicToc timer;
   timer.tic ();
-  std::string error;
   const auto source = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
   const auto target = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
-  if (!loadShape (files[0], *source, error) || !loadShape (files[1], *target, error)) {
-    print_error ("%s\n", error.c_str ());
+  if (!program::loadInputShape (files[0], *source) || !program::loadInputShape (files[1], *target))
     return 1;
-  }
   print_info ("source %s: %zu points; target %s: %zu points; %.0f ms\n", files[0].c_str (), source->size (),
               files[1].c_str (), target->size (), timer.toc ());
 

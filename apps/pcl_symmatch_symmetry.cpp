@@ -53,18 +53,17 @@ main (int argc, char** argv)
   if (!program::readThreads (argc, argv, threads) ||
       !program::readZoomOut (argc, argv, threads, zoomout, zoomout_options))
     return 1;
+  if (!program::checkOutputFolder (map_path) || !program::checkOutputFolder (colored_path))
+    return 1;
   const EmbeddingModel::Ptr model = program::loadDescriptorModel (model_path);
   if (!model)
     return 1;
 
   TicToc timer;
   timer.tic ();
-  std::string error;
   const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
-  if (!loadShape (files[0], *cloud, error)) {
-    print_error ("%s\n", error.c_str ());
+  if (!program::loadInputShape (files[0], *cloud))
     return 1;
-  }
   print_info ("shape %s: %zu points; %.0f ms\n", files[0].c_str (), cloud->size (), timer.toc ());
 
   timer.tic ();

@@ -72,21 +72,11 @@ printUsage (const char* program)
               "                        (default: <output> without .model)\n"
               "  -seed N               seed of initialisation and sampling (default 1)\n"
               "  -threads N            threads (default: all cores)\n"
+              "  -memory_limit GB      refuse a step estimated to need more memory (default: 90%% of this\n"
+              "                        machine's)\n"
               "  -h                    this help\n"
               "SIGINT or SIGTERM writes a checkpoint and the best model, then stops; -resume continues.\n",
               program);
-}
-
-/** \brief A whole number option; false with a one-line error when below minimum. */
-bool
-readCount (int argc, char** argv, const char* name, int minimum, int& value)
-{
-  parse_argument (argc, argv, name, value);
-  if (value < minimum) {
-    print_error ("%s must be at least %d\n", name, minimum);
-    return false;
-  }
-  return true;
 }
 
 struct LogRow
@@ -193,7 +183,8 @@ main (int argc, char** argv)
                                                "-log",
                                                "-plot",
                                                "-seed",
-                                               "-threads"},
+                                               "-threads",
+                                               "-memory_limit"},
                                               {"-resume"}, 1, "one output model path", printUsage, files);
   if (status >= 0)
     return status;
@@ -221,30 +212,30 @@ main (int argc, char** argv)
     return 1;
   }
   options.loss.gamma = defaultGamma (options.loss.objective);
-  parse_argument (argc, argv, "-gamma", options.loss.gamma);
-  parse_argument (argc, argv, "-tau", options.loss.tau);
-  parse_argument (argc, argv, "-lr", options.learning_rate);
-  parse_argument (argc, argv, "-noise", options.augmentation.noise);
-  parse_argument (argc, argv, "-outliers", options.augmentation.outliers);
-  parse_argument (argc, argv, "-rotation", options.augmentation.rotation);
+  if (!program::readOption (argc, argv, "-gamma", 0.0, options.loss.gamma) ||
+      !program::readOption (argc, argv, "-tau", 0.0, options.loss.tau) ||
+      !program::readOption (argc, argv, "-lr", 0.0, options.learning_rate) ||
+      !program::readOption (argc, argv, "-noise", 0.0, options.augmentation.noise) ||
+      !program::readOption (argc, argv, "-outliers", 0.0, options.augmentation.outliers) ||
+      !program::readOption (argc, argv, "-rotation", 0.0, options.augmentation.rotation))
+    return 1;
   int k = 20, iterations = 10000, comm_rows = 256, validation_shapes = 8, validation_pairs = 20, validation_rows = 1000,
       validate_every = 250, checkpoint_every = 100, seed = 1, threads = 0;
-  double minutes = 0.0;
-  parse_argument (argc, argv, "-minutes", minutes);
-  if (!readCount (argc, argv, "-k", 1, k) || !readCount (argc, argv, "-pairs", 1, options.pairs) ||
-      !readCount (argc, argv, "-points", 2, options.points) || !readCount (argc, argv, "-iterations", 1, iterations) ||
-      !readCount (argc, argv, "-comm_rows", 1, comm_rows) ||
-      !readCount (argc, argv, "-validation_shapes", 2, validation_shapes) ||
-      !readCount (argc, argv, "-validation_pairs", 1, validation_pairs) ||
-      !readCount (argc, argv, "-validation_rows", 1, validation_rows) ||
-      !readCount (argc, argv, "-validate_every", 1, validate_every) ||
-      !readCount (argc, argv, "-checkpoint_every", 1, checkpoint_every) || !readCount (argc, argv, "-seed", 0, seed) ||
-      !readCount (argc, argv, "-threads", 0, threads))
+  double minutes = 0.0, memory_limit = 0.9 * program::physicalMemoryGb ();
+  if (!program::readOption (argc, argv, "-minutes", 0.0, minutes) ||
+      !program::readOption (argc, argv, "-memory_limit", 0.0, memory_limit) || !program::readOption (argc, argv, "-k", 1, k) ||
+      !program::readOption (argc, argv, "-pairs", 1, options.pairs) ||
+      !program::readOption (argc, argv, "-points", 2, options.points) ||
+      !program::readOption (argc, argv, "-iterations", 1, iterations) ||
+      !program::readOption (argc, argv, "-comm_rows", 1, comm_rows) ||
+      !program::readOption (argc, argv, "-validation_shapes", 2, validation_shapes) ||
+      !program::readOption (argc, argv, "-validation_pairs", 1, validation_pairs) ||
+      !program::readOption (argc, argv, "-validation_rows", 1, validation_rows) ||
+      !program::readOption (argc, argv, "-validate_every", 1, validate_every) ||
+      !program::readOption (argc, argv, "-checkpoint_every", 1, checkpoint_every) ||
+      !program::readOption (argc, argv, "-seed", 0, seed) ||
+      !program::readOption (argc, argv, "-threads", 0, threads))
     return 1;
-  if (!(minutes >= 0)) {
-    print_error ("-minutes must not be negative\n");
-    return 1;
-  }
   if (schedule != "constant" && schedule != "cosine") {
     print_error ("unknown schedule '%s' (constant or cosine)\n", schedule.c_str ());
     return 1;
@@ -312,6 +303,14 @@ main (int argc, char** argv)
       (processes.getSize () > 1 &&
        !trainer.setDataParallel (processes.getRank (), processes.getSize (), processes.getReducer (), error))) {
     print_error ("%s\n", error.c_str ());
+    return 1;
+  }
+  // Nothing of a step is allocated yet: refuse one that would not fit.
+  const double gigabyte = 1024.0 * 1024.0 * 1024.0, step_gb = trainer.getStepBytes () / gigabyte;
+  if (step_gb > memory_limit) {
+    print_error ("%d pairs of %d points need about %.1f GB a step%s, more than the memory limit of %.1f GB "
+                 "(-memory_limit): use fewer -points or -pairs\n",
+                 options.pairs, options.points, step_gb, processes.getSize () > 1 ? " per process" : "", memory_limit);
     return 1;
   }
   Validation validation;

@@ -1,5 +1,7 @@
 // Trains an embedding model on synthetic articulated figures (SyntheticFigure) in random
 // poses: the model installed by default until one trained on real shapes replaces it.
+#include "program_support.h"
+
 #include <pcl/symmatch/command_line.h>
 #include <pcl/symmatch/embedding_model.h>
 #include <pcl/symmatch/model_file.h>
@@ -79,15 +81,16 @@ parseOptions (int argc, char** argv, Options& options, std::string& output)
     print_error ("cannot write to %s: %s\n", directory.c_str (), std::strerror (errno));
     return false;
   }
-  parse_argument (argc, argv, "-points", options.points);
-  parse_argument (argc, argv, "-pool", options.pool);
-  parse_argument (argc, argv, "-iterations", options.iterations);
-  parse_argument (argc, argv, "-pairs", options.pairs);
   parse_argument (argc, argv, "-objective", options.objective);
-  parse_argument (argc, argv, "-lr", options.learning_rate);
-  parse_argument (argc, argv, "-max_angle", options.max_angle);
-  parse_argument (argc, argv, "-threads", options.threads);
-  parse_argument (argc, argv, "-seed", options.seed);
+  if (!program::readOption (argc, argv, "-points", 2, options.points) ||
+      !program::readOption (argc, argv, "-pool", 2, options.pool) ||
+      !program::readOption (argc, argv, "-iterations", 1, options.iterations) ||
+      !program::readOption (argc, argv, "-pairs", 1, options.pairs) ||
+      !program::readOption (argc, argv, "-lr", 0.0, options.learning_rate) ||
+      !program::readOption (argc, argv, "-max_angle", 0.0, options.max_angle) ||
+      !program::readOption (argc, argv, "-threads", 1, options.threads) ||
+      !program::readOption (argc, argv, "-seed", 0, options.seed))
+    return false;
   if (options.points < 2 || options.points % 2 != 0 || options.pool < options.points || options.iterations < 1 ||
       options.pairs < 1 || options.threads < 1 || !(options.learning_rate > 0) || !(options.max_angle >= 0)) {
     print_error ("bad option value: need an even -points >= 2, -pool >= -points, positive -iterations, "

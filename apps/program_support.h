@@ -23,9 +23,13 @@
 #include <climits>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 namespace pcl {
 namespace symmatch {
@@ -53,17 +57,40 @@ parseArguments (int argc, char** argv, const std::vector<std::string>& options,
   return -1;
 }
 
-/** \brief Reads -threads (0: all cores); false with a one-line error for a negative value. */
+/** \brief Reads the number of option name into value when it is given (readIntegerOption or
+ * readNumberOption, by the type of value), at least minimum; false with a one-line error.
+ */
+template <typename Number>
+inline bool
+readOption (int argc, char** argv, const char* name, Number minimum, Number& value)
+{
+  std::string error;
+  bool read;
+  if constexpr (std::is_integral_v<Number>) {
+    const long long maximum = std::numeric_limits<Number>::max () > std::numeric_limits<long long>::max ()
+                                  ? std::numeric_limits<long long>::max ()
+                                  : (long long)std::numeric_limits<Number>::max ();
+    long long number = (long long)value;
+    read = readIntegerOption (argc, argv, name, (long long)minimum, maximum, number, error);
+    value = Number (number);
+  }
+  else {
+    double number = double (value);
+    read = readNumberOption (argc, argv, name, double (minimum), double (std::numeric_limits<Number>::max ()), number,
+                             error);
+    value = Number (number);
+  }
+  if (!read)
+    pcl::console::print_error ("%s\n", error.c_str ());
+  return read;
+}
+
+/** \brief Reads -threads (0, the default: all cores); false with a one-line error. */
 inline bool
 readThreads (int argc, char** argv, int& threads)
 {
   threads = 0;
-  pcl::console::parse_argument (argc, argv, "-threads", threads);
-  if (threads < 0) {
-    pcl::console::print_error ("-threads must be 0 (all cores) or more\n");
-    return false;
-  }
-  return true;
+  return readOption (argc, argv, "-threads", 0, threads);
 }
 
 /** \brief The usage lines of -zoomout and its options. */
@@ -104,16 +131,8 @@ readZoomOut (int argc, char** argv, int threads, bool& enabled, ZoomOutOptions& 
       pcl::console::print_error ("%s needs -zoomout\n", name);
       return false;
     }
-    // parseArguments has checked that a value follows; pcl's parse_argument would ignore junk.
-    const char* text = argv[index + 1];
-    char* end = nullptr;
-    errno = 0;
-    const long number = std::strtol (text, &end, 10);
-    if (end == text || *end != '\0' || errno != 0 || number < INT_MIN || number > INT_MAX) {
-      pcl::console::print_error ("%s must be a whole number, not '%s'\n", name, text);
+    if (!readOption (argc, argv, name, std::numeric_limits<int>::min (), *value))
       return false;
-    }
-    *value = static_cast<int> (number);
   }
   if (options.k_start < 1 || options.step < 1) {
     pcl::console::print_error ("-zoomout_k0 and -zoomout_step must be at least 1 (got %d and %d)\n", options.k_start,
@@ -246,6 +265,33 @@ writeTextFile (const std::string& path, const std::string& text)
     return true;
   pcl::console::print_error ("%s\n", error.c_str ());
   return false;
+}
+
+/** \brief Reads a shape to embed (loadShape); refuses one whose points all coincide, as a
+ * single point does, since it has no extent to normalise. False with a one-line error.
+ */
+inline bool
+loadInputShape (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  std::string error;
+  if (!loadShape (path, cloud, error)) {
+    pcl::console::print_error ("%s\n", error.c_str ());
+    return false;
+  }
+  const Eigen::Vector3f first = cloud[0].getVector3fMap ();
+  for (const pcl::PointXYZ& point : cloud)
+    if (point.getVector3fMap () != first)
+      return true;
+  pcl::console::print_error ("'%s': its %zu point(s) all coincide, and a shape needs extent to be embedded\n",
+                             path.c_str (), cloud.size ());
+  return false;
+}
+
+/** \brief This machine's physical memory in GB (GiB). */
+inline double
+physicalMemoryGb ()
+{
+  return double (::sysconf (_SC_PHYS_PAGES)) * double (::sysconf (_SC_PAGE_SIZE)) / (1024.0 * 1024.0 * 1024.0);
 }
 
 /** \brief The default model's path for a usage text. */

@@ -75,20 +75,25 @@ BM_Gemm2000 (benchmark::State& state)
   setRates (state, 2.0 * 2000.0 * 2000.0 * 2000.0);
 }
 
+/** \brief Inference on one cloud of range (0) points in chunks of range (1) (PointNet::embed):
+ * a chunk of the whole cloud is one pass, smaller chunks compute the per-point MLP twice.
+ */
 void
-BM_Inference5000 (benchmark::State& state)
+BM_Inference (benchmark::State& state)
 {
+  const int points = int (state.range (0));
   EmbeddingModel model;
   model.getNetwork ().initialize (3);
+  model.getNetwork ().setInferenceChunk (std::size_t (state.range (1)));
   Random random (3);
-  const Eigen::MatrixXf cloud = randomCloud (5000, random);
+  const Eigen::MatrixXf cloud = randomCloud (points, random);
   Eigen::MatrixXf embedding;
   for (auto _ : state) {
     if (!model.embed (cloud, embedding, kThreads))
       state.SkipWithError ("embedding failed");
     benchmark::DoNotOptimize (embedding.data ());
   }
-  setRates (state, model.getNetwork ().forwardFlops (5000, 1));
+  setRates (state, model.getNetwork ().forwardFlops (std::size_t (points), 1));
 }
 
 std::vector<TrainingPair<float>>
@@ -147,7 +152,13 @@ BM_UnsupervisedStep (benchmark::State& state)
 }  // namespace
 
 BENCHMARK (BM_Gemm2000)->Unit (benchmark::kMillisecond)->UseRealTime ();
-BENCHMARK (BM_Inference5000)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_Inference)
+    ->Args ({5000, 32768})
+    ->Args ({100000, 100000})
+    ->Args ({100000, 32768})
+    ->Args ({100000, 8192})
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime ();
 BENCHMARK (BM_SupervisedStep)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_UnsupervisedStep)->Unit (benchmark::kMillisecond)->UseRealTime ();
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian (bookworm) packages needed to build and test pcl_symmatch.
+# Installs the Debian (bookworm) packages needed to build and test pcl_symmatch, and any
+# further packages named as arguments.
 # Idempotent: when everything is already installed, apt is not touched at all.
 set -euo pipefail
 
@@ -13,6 +14,8 @@ PACKAGES=(
   mpi-default-bin  # mpirun: data-parallel training and its test
   libspectra-dev  # header-only eigensolver on top of Eigen
 )
+# Extra packages for one purpose (scripts/fuzz.sh: clang) may be named as arguments.
+PACKAGES+=("$@")
 LOG="${SYMMATCH_DEPS_LOG:-${TMPDIR:-/tmp}/pcl_symmatch_install_deps.log}"
 
 missing=()

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
 
 namespace pcl {
 namespace symmatch {
@@ -40,6 +44,84 @@ checkCommandLine (int argc, const char* const* argv, const std::vector<std::stri
       return false;
     }
   }
+  return true;
+}
+
+namespace {
+
+/** \brief The value token of option name, or null when the option is absent. */
+const char*
+optionValue (int argc, const char* const* argv, const std::string& name)
+{
+  for (int i = 1; i + 1 < argc; ++i)
+    if (name == argv[i])
+      return argv[i + 1];
+  return nullptr;
+}
+
+template <typename Number>
+std::string
+shownNumber (Number number)
+{
+  std::ostringstream text;
+  text << number;
+  return text.str ();
+}
+
+template <typename Number>
+bool
+checkRange (const std::string& name, Number minimum, Number maximum, Number number, std::string& error)
+{
+  if (number < minimum)
+    error = name + " must be at least " + shownNumber (minimum) + ", not " + shownNumber (number);
+  else if (number > maximum)
+    error = name + " must be at most " + shownNumber (maximum) + ", not " + shownNumber (number);
+  else
+    return true;
+  return false;
+}
+
+}  // namespace
+
+bool
+readNumberOption (int argc, const char* const* argv, const std::string& name, double minimum, double maximum,
+                  double& value, std::string& error)
+{
+  const char* text = optionValue (argc, argv, name);
+  if (!text)
+    return true;
+  char* end = nullptr;
+  errno = 0;
+  const double number = std::strtod (text, &end);
+  if (end == text || *end != '\0' || errno == ERANGE || !std::isfinite (number) ||
+      std::isspace (static_cast<unsigned char> (*text))) {
+    error = name + " must be a number, not '" + text + "'";
+    return false;
+  }
+  if (!checkRange (name, minimum, maximum, number, error))
+    return false;
+  value = number;
+  return true;
+}
+
+bool
+readIntegerOption (int argc, const char* const* argv, const std::string& name, long long minimum, long long maximum,
+                   long long& value, std::string& error)
+{
+  const char* text = optionValue (argc, argv, name);
+  if (!text)
+    return true;
+  const char* digits = text + (*text == '-' || *text == '+');
+  char* end = nullptr;
+  errno = 0;
+  const long long number = std::strtoll (text, &end, 10);
+  if (!std::isdigit (static_cast<unsigned char> (*digits)) || *end != '\0' || errno == ERANGE) {
+    error = name + " must be a whole number, not '" + text + "'";
+    return false;
+  }
+  if (!checkRange (name, minimum, maximum, number, error))
+    return false;
+  value = number;
   return true;
 }
 

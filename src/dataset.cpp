@@ -187,12 +187,15 @@ describeDatasetFolder (const std::string& folder, DatasetDescription& out, std::
   std::error_code code;
   d.same_vertex_order = !fs::is_directory (fs::path (folder) / "corres", code);
   if (!d.same_vertex_order) {
-    std::size_t with_symmetry = 0;
+    std::size_t with_symmetry = 0, without = d.shapes.size ();
     for (std::size_t i = 0; i < d.shapes.size (); ++i)
-      with_symmetry += fs::is_regular_file (rowsPath (d, i, ".sym.vts"), code);
+      if (fs::is_regular_file (rowsPath (d, i, ".sym.vts"), code))
+        ++with_symmetry;
+      else if (without == d.shapes.size ())
+        without = i;
     if (with_symmetry != 0 && with_symmetry != d.shapes.size ()) {
       error = "only " + std::to_string (with_symmetry) + " of " + std::to_string (d.shapes.size ()) + " shapes in " +
-              folder + " have a .sym.vts file";
+              folder + " have a .sym.vts file (" + d.shapes[without] + " has none)";
       return false;
     }
     d.has_symmetry = with_symmetry != 0;

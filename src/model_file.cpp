@@ -258,10 +258,12 @@ deserializeModel (const std::string& bytes, std::string& error)
   std::uint32_t checksum;
   if (!reader.u32 (checksum, "checksum"))
     return nullptr;
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
   if (checksum != crc32 (bytes.data (), checksum_offset)) {
     error = "corrupted (checksum mismatch)";
     return nullptr;
   }
+#endif
   if (reader.remaining () != 0) {
     error = std::to_string (reader.remaining ()) + " trailing bytes after the checksum";
     return nullptr;

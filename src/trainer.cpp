@@ -6,6 +6,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -272,6 +273,13 @@ Trainer::deserializeState (const std::string& bytes, std::string& error)
       first.size () != model_.getNetwork ().getParameters ().size () || second.size () != first.size () ||
       (!best_model.empty () && !deserializeModel (best_model, best_error_text))) {
     error = "the state's network differs from this run's";
+    return false;
+  }
+  const auto finite = [] (float value) { return std::isfinite (value); };
+  if (!std::all_of (first.begin (), first.end (), finite) || !std::all_of (second.begin (), second.end (), finite) ||
+      std::any_of (second.begin (), second.end (), [] (float value) { return value < 0; }) ||
+      std::isnan (best_error)) {
+    error = "the optimiser state is damaged (non-finite moments, a negative second moment or a NaN error)";
     return false;
   }
   model_.getNetwork ().getParameters () = model->getNetwork ().getParameters ();

@@ -55,3 +55,14 @@ add_dependencies(test_eval_app pcl_symmatch_eval)
 # test_train_app runs the training program on datasets it writes.
 target_compile_definitions(test_train_app PRIVATE TRAIN_APP="$<TARGET_FILE:pcl_symmatch_train>")
 add_dependencies(test_train_app pcl_symmatch_train)
+
+# test_bad_input_sweep runs every program against every kind of bad input.
+target_compile_definitions(test_bad_input_sweep PRIVATE
+  MATCH_APP="$<TARGET_FILE:pcl_symmatch_match>"
+  SYMMETRY_APP="$<TARGET_FILE:pcl_symmatch_symmetry>"
+  FIGURE_APP="$<TARGET_FILE:pcl_symmatch_figure>"
+  EVAL_APP="$<TARGET_FILE:pcl_symmatch_eval>"
+  TRAIN_APP="$<TARGET_FILE:pcl_symmatch_train>"
+  TRAIN_SYNTHETIC_APP="$<TARGET_FILE:pcl_symmatch_train_synthetic>")
+add_dependencies(test_bad_input_sweep pcl_symmatch_match pcl_symmatch_symmetry pcl_symmatch_figure
+  pcl_symmatch_eval pcl_symmatch_train pcl_symmatch_train_synthetic)

@@ -3,27 +3,18 @@
 #include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/shape_io.h>
 
-#include "temporary_directory.h"
+#include "program_runner.h"
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <numeric>
-#include <sstream>
-#include <sys/wait.h>
 
 using namespace pcl::symmatch;
 using pcl::symmatch::test::TemporaryDirectory;
 
 namespace {
-
-struct RunResult
-{
-  int status;          // exit code, or 128 + signal
-  std::string errors;  // what it printed on stderr
-};
 
 class AppsTest : public ::testing::Test
 {
@@ -43,27 +34,16 @@ protected:
     return dir_ + "/" + name;
   }
 
-  RunResult
+  test::RunResult
   run (const std::string& program, const std::string& args) const
   {
-    const std::string errors = path ("stderr.txt");
-    const int raw = std::system ((program + " " + args + " > /dev/null 2> " + errors).c_str ());
-    std::ifstream in (errors);
-    std::stringstream text;
-    text << in.rdbuf ();
-    const int status = WIFEXITED (raw) ? WEXITSTATUS (raw) : 128 + WTERMSIG (raw);
-    return {status, text.str ()};
+    return test::runProgram (program, args, dir_);
   }
 
-  // A failure is a non-zero exit with one line of error output that says why.
   void
   expectFailure (const std::string& program, const std::string& args, const std::string& reason) const
   {
-    const RunResult result = run (program, args);
-    EXPECT_NE (result.status, 0) << args;
-    EXPECT_LT (result.status, 128) << "killed by a signal: " << args;
-    EXPECT_EQ (std::count (result.errors.begin (), result.errors.end (), '\n'), 1) << result.errors;
-    EXPECT_NE (result.errors.find (reason), std::string::npos) << result.errors;
+    test::expectOneLineFailure (run (program, args), reason, args);
   }
 
   TemporaryDirectory directory_{"test_apps"};
@@ -84,7 +64,7 @@ readMap (const std::string& path)
 TEST_F (AppsTest, MatchWritesMapAndPicture)
 {
   ASSERT_FALSE (getDefaultModelPath ().empty ());
-  const RunResult result = run (MATCH_APP, "-map " + path ("ab.map") + " -colored " + path ("ab.ply") + " " +
+  const test::RunResult result = run (MATCH_APP, "-map " + path ("ab.map") + " -colored " + path ("ab.ply") + " " +
                                                path ("a.ply") + " " + path ("b.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
   const std::vector<int> map = readMap (path ("ab.map"));
@@ -105,7 +85,7 @@ TEST_F (AppsTest, MatchWritesMapAndPicture)
 
 TEST_F (AppsTest, SymmetryWritesMapAndPicture)
 {
-  const RunResult result =
+  const test::RunResult result =
       run (SYMMETRY_APP, "-map " + path ("a.map") + " -colored " + path ("a_sym.ply") + " " + path ("a.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
   const std::vector<int> map = readMap (path ("a.map")), truth = readMap (path ("a.sym"));
@@ -142,7 +122,7 @@ TEST_F (AppsTest, ZoomOutRefinesMatchAndSymmetry)
   std::vector<int> truth (800);
   std::iota (truth.begin (), truth.end (), 0);
 
-  RunResult result = run (MATCH_APP, "-map " + path ("plain.map") + " " + path ("a.ply") + " " + path ("b.ply"));
+  test::RunResult result = run (MATCH_APP, "-map " + path ("plain.map") + " " + path ("a.ply") + " " + path ("b.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
   result = run (MATCH_APP, "-zoomout -truth " + path ("ab.truth") + " -map " + path ("zo.map") + " " + path ("a.ply") +
                                " " + path ("b.ply"));

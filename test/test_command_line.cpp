@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 using pcl::symmatch::checkCommandLine;
+using pcl::symmatch::readIntegerOption;
+using pcl::symmatch::readNumberOption;
 
 namespace {
 
@@ -38,4 +42,54 @@ TEST (CommandLine, RefusesUnknownMissingAndRepeatedOptions)
   EXPECT_EQ (error, "option -points given twice");
   EXPECT_FALSE (check ({"-zoomout", "-zoomout"}, positional, error));
   EXPECT_EQ (error, "option -zoomout given twice");
+}
+
+TEST (CommandLine, NumbersAreReadWholeAndFinite)
+{
+  const auto number = [] (const char* text, double& value, std::string& error) {
+    const char* argv[] = {"program", "-lr", text};
+    return readNumberOption (3, argv, "-lr", 0.0, 1.0, value, error);
+  };
+  std::string error;
+  double value = 0.5;
+  EXPECT_TRUE (number ("1e-3", value, error)) << error;
+  EXPECT_EQ (value, 1e-3);
+  EXPECT_TRUE (number ("+.25", value, error)) << error;
+  EXPECT_EQ (value, 0.25);
+  // pcl::console::parse_argument would keep the default for "abc" and read "12abc" as 12.
+  for (const char* bad : {"abc", "12abc", "", " 0.5", "nan", "inf", "1e999", "0x"}) {
+    value = 0.5;
+    EXPECT_FALSE (number (bad, value, error)) << bad;
+    EXPECT_EQ (error, std::string ("-lr must be a number, not '") + bad + "'");
+    EXPECT_EQ (value, 0.5) << "a refused value is not stored";
+  }
+  EXPECT_FALSE (number ("1.5", value, error));
+  EXPECT_EQ (error, "-lr must be at most 1, not 1.5");
+  const char* absent[] = {"program", "-tau", "2"};
+  EXPECT_TRUE (readNumberOption (3, absent, "-lr", 0.0, 1.0, value, error));
+  EXPECT_EQ (value, 0.5) << "an absent option leaves the value alone";
+}
+
+TEST (CommandLine, WholeNumbersAreReadWholeAndInRange)
+{
+  const auto integer = [] (const char* text, long long& value, std::string& error) {
+    const char* argv[] = {"program", "-points", text};
+    return readIntegerOption (3, argv, "-points", 2, std::numeric_limits<long long>::max (), value, error);
+  };
+  std::string error;
+  long long value = 7;
+  EXPECT_TRUE (integer ("3000", value, error)) << error;
+  EXPECT_EQ (value, 3000);
+  EXPECT_TRUE (integer ("+12", value, error)) << error;
+  EXPECT_EQ (value, 12);
+  for (const char* bad : {"abc", "12abc", "", "1.5", "1e3", " 4", "99999999999999999999", "-", "+"}) {
+    value = 7;
+    EXPECT_FALSE (integer (bad, value, error)) << bad;
+    EXPECT_EQ (error, std::string ("-points must be a whole number, not '") + bad + "'");
+    EXPECT_EQ (value, 7);
+  }
+  EXPECT_FALSE (integer ("1", value, error));
+  EXPECT_EQ (error, "-points must be at least 2, not 1");
+  EXPECT_FALSE (integer ("-5", value, error));
+  EXPECT_EQ (error, "-points must be at least 2, not -5");
 }

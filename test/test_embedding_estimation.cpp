@@ -1,5 +1,7 @@
+#include <pcl/symmatch/embedding_correspondence_estimation.h>
 #include <pcl/symmatch/embedding_estimation.h>
 #include <pcl/symmatch/model_file.h>
+#include <pcl/symmatch/symmetry_estimation.h>
 #include <pcl/symmatch/synthetic_figure.h>
 
 #include <pcl/common/io.h>
@@ -410,35 +412,76 @@ TEST (EmbeddingEstimation, Threads)
   EXPECT_EQ (estimation.getNumberOfThreads (), 3u);
   estimation.setNumberOfThreads (0);
   EXPECT_GE (estimation.getNumberOfThreads (), 1u);
+}
 
-  // Estimators sharing one model, each in its own thread, give what they give one by one.
-  const auto model = smallModel ();
-  constexpr int kEstimators = 4;
-  std::vector<Cloud::Ptr> clouds;
-  std::vector<Descriptors> serial (kEstimators), parallel (kEstimators);
-  for (int e = 0; e < kEstimators; ++e) {
-    clouds.push_back (figureCloud (300 + 50 * e, 10 + e));
-    Estimation one (1);
-    one.setModel (model);
-    one.setInputCloud (clouds[e]);
-    one.compute (serial[e]);
+TEST (EmbeddingEstimation, ManyEstimatorsSharingOneConstModelAgreeWithSerialRuns)
+{
+  // Eight threads, each with its own estimators of every kind over one const model (and,
+  // for half of them, a second model that embeds in chunks of 64 points), repeat their work
+  // and compare every repetition with what the same estimators computed one after another.
+  const EmbeddingModel::ConstPtr whole = smallModel ();
+  const auto chunked_model = std::make_shared<EmbeddingModel> (*smallModel ());
+  chunked_model->getNetwork ().setInferenceChunk (64);
+  const EmbeddingModel::ConstPtr chunked = chunked_model;
+  struct Work
+  {
+    EmbeddingModel::ConstPtr model;
+    Cloud::Ptr source, target;
+    Descriptors descriptors;
+    pcl::Correspondences matches, symmetry;
+    std::vector<int> self_map;
+  };
+  const auto run = [] (Work& work, unsigned threads) {
+    Estimation estimation (threads);
+    estimation.setModel (work.model);
+    estimation.setInputCloud (work.source);
+    estimation.compute (work.descriptors);
+    EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
+    matcher.setModel (work.model);
+    matcher.setNumberOfThreads (threads);
+    matcher.setInputSource (work.source);
+    matcher.setInputTarget (work.target);
+    EXPECT_TRUE (matcher.compute (work.matches));
+    SymmetryEstimation<pcl::PointXYZ> symmetry;
+    symmetry.setModel (work.model);
+    symmetry.setNumberOfThreads (threads);
+    symmetry.setInputCloud (work.source);
+    EXPECT_TRUE (symmetry.compute (work.symmetry, work.self_map));
+  };
+  constexpr int kWorkers = 8, kRepeats = 4;
+  std::vector<Work> serial (kWorkers);
+  for (int w = 0; w < kWorkers; ++w) {
+    serial[w].model = w % 2 == 0 ? whole : chunked;
+    serial[w].source = figureCloud (200 + 40 * std::size_t (w), 20 + std::uint64_t (w));
+    serial[w].target = figureCloud (260, 40 + std::uint64_t (w));
+    run (serial[w], 1 + unsigned (w % 2));  // some estimators run OpenMP teams of their own
   }
+  std::vector<int> mismatches (kWorkers, 0);
   std::vector<std::thread> threads;
-  for (int e = 0; e < kEstimators; ++e)
-    threads.emplace_back ([&, e] {
-      Estimation one (1);
-      one.setModel (model);
-      one.setInputCloud (clouds[e]);
-      for (int repeat = 0; repeat < 3; ++repeat)
-        one.compute (parallel[e]);
+  for (int w = 0; w < kWorkers; ++w)
+    threads.emplace_back ([&, w] {
+      for (int repeat = 0; repeat < kRepeats; ++repeat) {
+        Work work = serial[w];
+        work.descriptors.clear ();
+        work.matches.clear ();
+        work.symmetry.clear ();
+        work.self_map.clear ();
+        run (work, 1 + unsigned (w % 2));
+        bool same = work.self_map == serial[w].self_map && work.matches.size () == serial[w].matches.size () &&
+                    work.descriptors.size () == serial[w].descriptors.size ();
+        for (std::size_t i = 0; same && i < work.matches.size (); ++i)
+          same = work.matches[i].index_match == serial[w].matches[i].index_match &&
+                 work.matches[i].distance == serial[w].matches[i].distance;
+        for (std::size_t i = 0; same && i < work.descriptors.size (); ++i)
+          same = std::equal (std::begin (work.descriptors[i].descriptor), std::end (work.descriptors[i].descriptor),
+                             std::begin (serial[w].descriptors[i].descriptor));
+        mismatches[w] += !same;
+      }
     });
   for (auto& thread : threads)
     thread.join ();
-  for (int e = 0; e < kEstimators; ++e) {
-    ASSERT_EQ (parallel[e].size (), serial[e].size ());
-    for (std::size_t i = 0; i < serial[e].size (); ++i)
-      expectEqual (parallel[e][i], serial[e][i]);
-  }
+  for (int w = 0; w < kWorkers; ++w)
+    EXPECT_EQ (mismatches[w], 0) << "worker " << w << ": repetitions that differ from the serial run";
 }
 
 TEST (EmbeddingEstimation, CorrespondenceEstimationIsNearestNeighbourInDescriptorSpace)

@@ -127,7 +127,7 @@ TEST_F (EvalAppTest, BadInputGetsOneLineAndFailure)
   expectFailure (folder + " -method trivial,", "comma-separated");
   expectFailure (folder + " -task pose", "-task must be match or symmetry");
   expectFailure (folder + " -task symmetry", "no symmetry ground truth");
-  expectFailure (folder + " -pairs -1", "must not be negative");
+  expectFailure (folder + " -pairs -1", "-pairs must be at least 0");
   expectFailure (folder + " -split validation", "-split must be test or train");
   expectFailure (folder + " -fpfh_radius 0", "must be positive");
   expectFailure (folder + " -dataset faust_r", "either -folder or -dataset");

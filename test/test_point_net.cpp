@@ -29,6 +29,27 @@ projectedLoss (PointNet<Scalar>& net, const MatrixT<Scalar>& points, const std::
   return double ((tape.embedding.array () * weights.array ()).sum ());
 }
 
+// Sets the running statistics to those of one training pass over the batch (biased), so
+// that inference sees realistic statistics: every unit active on some points. The pass is
+// left in tape.
+void
+useBatchStatistics (PointNet<double>& net, const MatrixT<double>& points, const std::vector<int>& offsets,
+                    typename PointNet<double>::Tape& tape)
+{
+  ASSERT_TRUE (net.forward (points, offsets, tape));
+  std::vector<double>& buffers = net.getBuffers ();
+  std::size_t at = 0;
+  for (const auto* layers : {&tape.point_layers, &tape.global_layers, &tape.head_layers})
+    for (const auto& cache : *layers) {
+      for (Eigen::Index c = 0; c < cache.mean.size (); ++c) {
+        buffers[at + c] = cache.mean[c];
+        buffers[at + cache.mean.size () + c] = cache.var[c];
+      }
+      at += 2 * cache.mean.size ();
+    }
+  ASSERT_EQ (at, buffers.size ());
+}
+
 }  // namespace
 
 TEST (PointNet, ParameterLayoutAndInitialisation)
@@ -132,22 +153,42 @@ TEST (PointNet, InferenceMatchesTrainingWithTheSameStatistics)
   const std::vector<int> offsets{0, 8, 20};
   const MatrixT<double> points = randomMatrix<MatrixT<double>> (20, 3, random);
   typename PointNet<double>::Tape tape;
-  ASSERT_TRUE (net.forward (points, offsets, tape));
-  std::vector<double>& buffers = net.getBuffers ();
-  std::size_t at = 0;
-  for (const auto* layers : {&tape.point_layers, &tape.global_layers, &tape.head_layers})
-    for (const auto& cache : *layers) {
-      for (Eigen::Index c = 0; c < cache.mean.size (); ++c) {
-        buffers[at + c] = cache.mean[c];
-        buffers[at + cache.mean.size () + c] = cache.var[c];
-      }
-      at += 2 * cache.mean.size ();
-    }
-  ASSERT_EQ (at, buffers.size ());
+  useBatchStatistics (net, points, offsets, tape);
   for (int b = 0; b < 2; ++b) {
     MatrixT<double> embedding;
     ASSERT_TRUE (net.embed (points.middleRows (offsets[b], offsets[b + 1] - offsets[b]), embedding));
     EXPECT_LT ((embedding - tape.embedding.middleRows (offsets[b], offsets[b + 1] - offsets[b])).norm (), 1e-12);
+  }
+}
+
+TEST (PointNet, ChunkedInferenceEqualsWholeCloudInference)
+{
+  for (const bool with_global : {true, false}) {
+    PointNetConfig config = smallConfig ();
+    if (!with_global)
+      config.global_widths.clear ();
+    PointNet<double> net (config);
+    net.initialize (21);
+    Random random (22);
+    const MatrixT<double> points = randomMatrix<MatrixT<double>> (53, 3, random);
+    typename PointNet<double>::Tape tape;
+    useBatchStatistics (net, points, {0, 20, 53}, tape);
+    MatrixT<double> whole;
+    ASSERT_EQ (net.getInferenceChunk (), std::size_t (1) << 15);
+    ASSERT_TRUE (net.embed (points, whole, 2));
+    ASSERT_GT ((whole.rowwise () - whole.row (0)).cwiseAbs ().maxCoeff (), 1e-3) << "every point embeds alike";
+    for (const std::size_t chunk : {1, 7, 52, 53}) {
+      net.setInferenceChunk (chunk);
+      MatrixT<double> chunked;
+      ASSERT_TRUE (net.embed (points, chunked, 2));
+      ASSERT_EQ (chunked.rows (), 53);
+      EXPECT_LT ((chunked - whole).cwiseAbs ().maxCoeff (), 1e-12) << "chunk " << chunk << ", global " << with_global;
+    }
+    // The pooling spans the chunks: a chunk embedded on its own sees another global feature.
+    net.setInferenceChunk (std::size_t (1) << 15);
+    MatrixT<double> alone;
+    ASSERT_TRUE (net.embed (points.topRows (7), alone, 2));
+    EXPECT_GT ((alone - whole.topRows (7)).cwiseAbs ().maxCoeff (), 1e-6);
   }
 }
 

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <iostream>
 #include <thread>
 
 #include <sys/wait.h>
@@ -132,11 +133,18 @@ TEST_F (TrainAppTest, SigkillAtRandomMomentsNeverLeavesABrokenCheckpoint)
   const std::string args = "-folder " + folder_ + kSmall + " -checkpoint_every 1 -validate_every 3 -iterations 100000 ";
   std::srand (17);
   bool started = false;
-  for (int round = 0; round < 4; ++round) {
+  int inside_writes = 0;
+  for (int round = 0; round < 6; ++round) {
     const pid_t pid = start (args + (started ? "-resume " : "") + path ("k.model"));
-    std::this_thread::sleep_for (std::chrono::milliseconds (1500 + std::rand () % 1500));
+    std::this_thread::sleep_for (std::chrono::milliseconds (1200 + std::rand () % 1500));
     ::kill (pid, SIGKILL);
     EXPECT_EQ (waitFor (pid), 128 + SIGKILL);
+    // A temporary file left beside an output means the kill landed inside its write.
+    for (const auto& entry : fs::directory_iterator (root_))
+      if (entry.path ().filename ().string ().find (".tmp.") != std::string::npos) {
+        ++inside_writes;
+        fs::remove (entry.path ());
+      }
     started = started || fs::exists (path ("k.checkpoint"));
     if (started) {
       // Whatever moment the kill hit, the checkpoint is whole: a resume accepts it.
@@ -145,6 +153,7 @@ TEST_F (TrainAppTest, SigkillAtRandomMomentsNeverLeavesABrokenCheckpoint)
     }
   }
   EXPECT_TRUE (started);
+  std::cout << "kills that landed inside a write: " << inside_writes << " of 6\n";
 }
 
 TEST_F (TrainAppTest, TwoMpiProcessesTakeTheStepsOfOneProcess)
@@ -187,6 +196,9 @@ TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
   expectFailure (folder + "-subsampling grid " + path ("d.model"), "unknown subsampling 'grid'");
   expectFailure (folder + "-schedule step " + path ("d.model"), "unknown schedule 'step'");
   expectFailure ("-folder " + folder_ + " -points 1 " + path ("d.model"), "-points must be at least 2");
+  // 8 pairs of 20000 points: soft maps of 1.6 GB, over 10 GB a step; refused before it is allocated.
+  expectFailure ("-folder " + folder_ + " -validation_shapes 2 -points 20000 -memory_limit 4 " + path ("d.model"),
+                 "more than the memory limit of 4.0 GB");
   expectFailure (folder + "-points 10 " + path ("d.model"), "option -points given twice");
   expectFailure (folder + "-outliers 1 " + path ("d.model"), "outlier fraction");
   expectFailure (folder + "-bogus 1 " + path ("d.model"), "unknown option");

@@ -1,3 +1,4 @@
+#include <pcl/symmatch/byte_stream.h>
 #include <pcl/symmatch/checkpoint.h>
 #include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/synthetic_figure.h>
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <thread>
 
@@ -276,6 +278,36 @@ TEST_F (TrainerTest, CosineScheduleFallsFromTheLearningRateToZeroAndStops)
   EXPECT_EQ (Trainer (options_, smallNetwork (), InputNormalization ()).getLearningRate (), 1e-3);
   // A checkpoint of one schedule does not resume another.
   EXPECT_NE (options.describe (), options_.describe ());
+}
+
+TEST_F (TrainerTest, StatesWithDamagedOptimiserMomentsAreRefused)
+{
+  const auto trainer = trained (1, options_);
+  const std::string bytes = trainer->serializeState ();
+  // Walk the state to Adam's second moment: magic, version, options, shapes key, iteration,
+  // model, optimiser step, first moment.
+  std::string error, text;
+  std::uint32_t word;
+  std::uint64_t wide;
+  std::vector<float> values;
+  ByteReader reader (bytes, error);
+  ASSERT_TRUE (reader.skip (8, "magic") && reader.u32 (word, "version") && reader.string (text, "options") &&
+               reader.u32 (word, "key") && reader.u64 (wide, "iteration") && reader.string (text, "model") &&
+               reader.u64 (wide, "step") && reader.floats (values, "first"));
+  const std::size_t second = reader.position () + 8;
+  for (float bad : {-1.0f, std::numeric_limits<float>::quiet_NaN (), std::numeric_limits<float>::infinity ()}) {
+    std::string damaged = bytes;
+    ByteWriter writer;
+    writer.f32 (bad);
+    damaged.replace (second, 4, writer.bytes ());
+    Trainer fresh (options_, smallNetwork (), InputNormalization ());
+    ASSERT_TRUE (fresh.setShapes (shapes (), error)) << error;
+    const std::string before = fresh.serializeState ();
+    EXPECT_FALSE (fresh.deserializeState (damaged, error)) << bad;
+    EXPECT_NE (error.find ("optimiser state is damaged"), std::string::npos) << error;
+    EXPECT_EQ (fresh.serializeState (), before);
+    EXPECT_TRUE (fresh.deserializeState (bytes, error)) << error;
+  }
 }
 
 TEST_F (TrainerTest, ObjectivesThatNeedSymmetryRefuseShapesWithoutIt)

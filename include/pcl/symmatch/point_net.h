@@ -146,11 +146,27 @@ public:
   }
 
   /** \brief Inference on one cloud (points x 3) with running batch-norm statistics, on the
-   * given number of threads; keeps no intermediate results. Returns false (PCL_ERROR) on an
-   * empty or non-finite cloud.
+   * given number of threads; keeps no intermediate results. A cloud of more points than
+   * getInferenceChunk () is embedded in chunks of that many, so that memory beyond the input
+   * and the embedding stays at a chunk times the widest layer whatever the cloud's size (the
+   * result is the same). Returns false (PCL_ERROR) on an empty or non-finite cloud.
    */
   bool
   embed (const Matrix& points, Matrix& embedding, int threads = 1) const;
+
+  /** \brief Points per chunk of embed (default 32768: a few hundred MB with the default
+   * widths); at least 1.
+   */
+  void
+  setInferenceChunk (std::size_t points)
+  {
+    inference_chunk_ = points < 1 ? 1 : points;
+  }
+  std::size_t
+  getInferenceChunk () const
+  {
+    return inference_chunk_;
+  }
 
   /** \brief Training forward pass over a batch of clouds with batch statistics (over all
    * points of the batch for per-point layers, over the clouds for global layers); updates
@@ -201,6 +217,27 @@ private:
   void
   run (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& embedding, int threads) const;
 
+  // The three parts of run, which embed also calls chunk by chunk. Without a tape, layers
+  // write into whichever of ping and pong their input is not.
+  static Matrix&
+  layerOutput (const Matrix* input, BatchNormCache<Scalar>* cache, Matrix& ping, Matrix& pong);
+  const Matrix*
+  activate (const LayerSlots& slots, Matrix& z, BatchNormCache<Scalar>* cache, int threads) const;
+  /** \brief The per-point MLP; the last per-point feature (in ping, pong or the tape). */
+  const Matrix&
+  pointLayers (const Matrix& points, Tape* tape, Matrix& ping, Matrix& pong, int threads) const;
+  /** \brief The global MLP on the pooled features (one row per cloud), times the first head
+   * layer's weights for the global part.
+   */
+  void
+  globalLayers (const Matrix& pooled, Tape* tape, Matrix& head_global, int threads) const;
+  /** \brief The head on [features | global] of the clouds of offsets, then the normalised
+   * output layer.
+   */
+  void
+  headLayers (const Matrix& features, const std::vector<int>& offsets, const Matrix& head_global, Tape* tape,
+              Matrix& ping, Matrix& pong, Matrix& embedding, int threads) const;
+
   /** \brief Validates a batch; needs_batch_stats adds the training-mode size rules. */
   bool
   checkInput (const Matrix& points, const std::vector<int>& offsets, bool needs_batch_stats) const;
@@ -210,6 +247,7 @@ private:
   LayerSlots output_slots_;
   std::vector<Scalar> parameters_, gradients_, buffers_;
   int threads_ = 1;
+  std::size_t inference_chunk_ = std::size_t (1) << 15;
   BatchReducer<Scalar> reduce_;
 };
 

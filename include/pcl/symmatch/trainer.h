@@ -114,6 +114,13 @@ public:
     return step_.stepFlops (std::size_t (options_.pairs), std::size_t (options_.points));
   }
 
+  /** \brief TrainingStep::stepBytes of this process's share of the batch. */
+  double
+  getStepBytes () const
+  {
+    return step_.stepBytes (end_pair_ - first_pair_, std::size_t (options_.points));
+  }
+
   /** \brief Records the validation error of the current model; keeps a copy of the model
    * when it is the lowest so far. Returns true when it is.
    */

@@ -86,6 +86,15 @@ public:
   double
   stepFlops (std::size_t n_pairs, std::size_t n) const;
 
+  /** \brief An estimate of the memory a step on n_pairs pairs of n points each holds at its
+   * peak, in bytes: the network's tape over all the batch's clouds, and one pair's soft maps
+   * (n x n each, with their gradients and the temporaries of the losses). Known before
+   * anything is allocated, so a run that would not fit can be refused; doc/training.md
+   * compares it with measured peaks.
+   */
+  double
+  stepBytes (std::size_t n_pairs, std::size_t n) const;
+
   const LossOptions&
   getOptions () const
   {

@@ -179,7 +179,34 @@ PointNet<Scalar>::embed (const Matrix& points, Matrix& embedding, int threads) c
   const std::vector<int> offsets{0, int (points.rows ())};
   if (!checkInput (points, offsets, false))
     return false;
-  run (points, offsets, nullptr, embedding, threads < 1 ? 1 : threads);
+  threads = threads < 1 ? 1 : threads;
+  const Eigen::Index n = points.rows (), chunk = Eigen::Index (inference_chunk_);
+  if (n <= chunk) {
+    run (points, offsets, nullptr, embedding, threads);
+    return true;
+  }
+  // Inference is per point but for the max-pool: pool the per-point features chunk by chunk,
+  // then compute them again, chunk by chunk, for the head. Memory is then chunk x the widest
+  // layer instead of points x it, for the per-point MLP run twice (a sixth more work with
+  // the default widths).
+  Matrix ping, pong, part, pooled;
+  const auto chunkPoints = [&] (Eigen::Index begin) {
+    return Matrix (points.middleRows (begin, std::min (chunk, n - begin)));
+  };
+  for (Eigen::Index begin = 0; begin < n; begin += chunk) {
+    const Matrix chunk_points = chunkPoints (begin);
+    const Matrix chunk_max = pointLayers (chunk_points, nullptr, ping, pong, threads).colwise ().maxCoeff ();
+    pooled = begin == 0 ? chunk_max : Matrix (pooled.cwiseMax (chunk_max));
+  }
+  Matrix head_global;
+  globalLayers (pooled, nullptr, head_global, threads);
+  embedding.resize (n, config_.embedding_size);
+  for (Eigen::Index begin = 0; begin < n; begin += chunk) {
+    const Matrix chunk_points = chunkPoints (begin);
+    const Matrix& features = pointLayers (chunk_points, nullptr, ping, pong, threads);
+    headLayers (features, {0, int (chunk_points.rows ())}, head_global, nullptr, ping, pong, part, threads);
+    embedding.middleRows (begin, chunk_points.rows ()) = part;
+  }
   return true;
 }
 
@@ -203,13 +230,93 @@ PointNet<Scalar>::forward (const Matrix& points, const std::vector<int>& offsets
 }
 
 template <typename Scalar>
+typename PointNet<Scalar>::Matrix&
+PointNet<Scalar>::layerOutput (const Matrix* input, BatchNormCache<Scalar>* cache, Matrix& ping, Matrix& pong)
+{
+  return cache ? cache->normalized : input == &ping ? pong : ping;
+}
+
+template <typename Scalar>
+const typename PointNet<Scalar>::Matrix*
+PointNet<Scalar>::activate (const LayerSlots& s, Matrix& z, BatchNormCache<Scalar>* cache, int threads) const
+{
+  const LinearView<Scalar> layer = linear (s);
+  if (cache) {
+    batchNormReluForward (layer.bias, batchNorm (s), *cache, threads, reduce_);
+    return &cache->activation;
+  }
+  batchNormReluInference (z, layer.bias, batchNorm (s),
+                          Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.mean, s.out),
+                          Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.var, s.out), threads);
+  return &z;
+}
+
+template <typename Scalar>
+const typename PointNet<Scalar>::Matrix&
+PointNet<Scalar>::pointLayers (const Matrix& points, Tape* tape, Matrix& ping, Matrix& pong, int threads) const
+{
+  const Matrix* x = &points;
+  for (std::size_t l = 0; l < point_slots_.size (); ++l) {
+    BatchNormCache<Scalar>* c = tape ? &tape->point_layers[l] : nullptr;
+    Matrix& z = layerOutput (x, c, ping, pong);
+    linearForward (*x, linear (point_slots_[l]), z, threads, false);
+    x = activate (point_slots_[l], z, c, threads);
+  }
+  return *x;
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::globalLayers (const Matrix& pooled, Tape* tape, Matrix& head_global, int threads) const
+{
+  Matrix global = pooled;  // one row per cloud
+  for (std::size_t l = 0; l < global_slots_.size (); ++l) {
+    BatchNormCache<Scalar>* c = tape ? &tape->global_layers[l] : nullptr;
+    Matrix z;
+    Matrix& out = c ? c->normalized : z;
+    linearForward (global, linear (global_slots_[l]), out, threads, false);
+    global = *activate (global_slots_[l], out, c, threads);
+  }
+  // The first head layer sees [feature | global]: its global part is computed once per cloud.
+  const LayerSlots& first = head_slots_.front ();
+  head_global.resize (global.rows (), first.out);
+  multiply (global, linear (first).weight.rightCols (global.cols ()).transpose (), head_global, Scalar (1), Scalar (0),
+            threads);
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::headLayers (const Matrix& features, const std::vector<int>& offsets, const Matrix& head_global,
+                              Tape* tape, Matrix& ping, Matrix& pong, Matrix& embedding, int threads) const
+{
+  const LayerSlots& first = head_slots_.front ();
+  BatchNormCache<Scalar>* c0 = tape ? &tape->head_layers[0] : nullptr;
+  Matrix& z0 = layerOutput (&features, c0, ping, pong);
+  z0.resize (features.rows (), first.out);
+  multiply (features, linear (first).weight.leftCols (features.cols ()).transpose (), z0, Scalar (1), Scalar (0),
+            threads);
+  for (std::size_t b = 0; b + 1 < offsets.size (); ++b)
+    z0.middleRows (offsets[b], offsets[b + 1] - offsets[b]).rowwise () += head_global.row (Eigen::Index (b));
+  const Matrix* x = activate (first, z0, c0, threads);
+  for (std::size_t l = 1; l < head_slots_.size (); ++l) {
+    BatchNormCache<Scalar>* c = tape ? &tape->head_layers[l] : nullptr;
+    Matrix& z = layerOutput (x, c, ping, pong);
+    linearForward (*x, linear (head_slots_[l]), z, threads, false);
+    x = activate (head_slots_[l], z, c, threads);
+  }
+  Matrix local_raw;
+  Matrix& raw = tape ? tape->raw : local_raw;
+  linearForward (*x, linear (output_slots_), raw, threads);
+  normalizeRows (raw, embedding);
+}
+
+template <typename Scalar>
 void
 PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& embedding,
                        int threads) const
 {
-  const bool training = tape != nullptr;
   const int clouds = int (offsets.size ()) - 1;
-  if (training) {
+  if (tape) {
     tape->offsets = offsets;
     tape->points = points;
     tape->point_layers.resize (point_slots_.size ());
@@ -219,33 +326,8 @@ PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Ta
   // Inference alternates between two buffers; training writes every layer into the tape
   // (whose matrices keep their memory from one step to the next).
   Matrix ping, pong;
-  const auto output = [&] (const Matrix* input, BatchNormCache<Scalar>* cache) -> Matrix& {
-    return cache ? cache->normalized : input == &ping ? pong : ping;
-  };
-  const auto activate = [&] (const LayerSlots& s, Matrix& z, BatchNormCache<Scalar>* cache) -> const Matrix* {
-    const LinearView<Scalar> layer = linear (s);
-    if (cache) {
-      batchNormReluForward (layer.bias, batchNorm (s), *cache, threads, reduce_);
-      return &cache->activation;
-    }
-    batchNormReluInference (z, layer.bias, batchNorm (s),
-                            Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.mean, s.out),
-                            Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.var, s.out), threads);
-    return &z;
-  };
-  using Caches = std::vector<BatchNormCache<Scalar>> Tape::*;
-  const auto cache = [&] (Caches caches, std::size_t l) { return training ? &((*tape).*caches)[l] : nullptr; };
-
-  const Matrix* x = &points;
-  for (std::size_t l = 0; l < point_slots_.size (); ++l) {
-    BatchNormCache<Scalar>* c = cache (&Tape::point_layers, l);
-    Matrix& z = output (x, c);
-    linearForward (*x, linear (point_slots_[l]), z, threads, false);
-    x = activate (point_slots_[l], z, c);
-  }
-  const Matrix& features = *x;  // the per-point feature that is pooled and that the head sees
+  const Matrix& features = pointLayers (points, tape, ping, pong, threads);  // pooled, and seen by the head
   const Eigen::Index local_width = features.cols ();
-
   Matrix pooled (clouds, local_width);
   Eigen::MatrixXi argmax (clouds, local_width);
 #pragma omp parallel for num_threads(threads) schedule(static)
@@ -255,43 +337,12 @@ PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Ta
       pooled (b, c) = features.col (c).segment (offsets[b], offsets[b + 1] - offsets[b]).maxCoeff (&row);
       argmax (b, c) = int (offsets[b] + row);
     }
-
-  Matrix global = pooled;  // one row per cloud
-  for (std::size_t l = 0; l < global_slots_.size (); ++l) {
-    BatchNormCache<Scalar>* c = cache (&Tape::global_layers, l);
-    Matrix z;
-    Matrix& out = c ? c->normalized : z;
-    linearForward (global, linear (global_slots_[l]), out, threads, false);
-    global = *activate (global_slots_[l], out, c);
-  }
-
-  // First head layer on [feature | global]: the global part is computed once per cloud.
-  const LayerSlots& first = head_slots_.front ();
-  const LinearView<Scalar> first_layer = linear (first);
-  Matrix head_global (clouds, first.out);
-  multiply (global, first_layer.weight.rightCols (global.cols ()).transpose (), head_global, Scalar (1), Scalar (0),
-            threads);
-  BatchNormCache<Scalar>* c0 = cache (&Tape::head_layers, 0);
-  Matrix& z0 = output (x, c0);
-  z0.resize (features.rows (), first.out);
-  multiply (features, first_layer.weight.leftCols (local_width).transpose (), z0, Scalar (1), Scalar (0), threads);
-  for (int b = 0; b < clouds; ++b)
-    z0.middleRows (offsets[b], offsets[b + 1] - offsets[b]).rowwise () += head_global.row (b);
-  x = activate (first, z0, c0);
-  for (std::size_t l = 1; l < head_slots_.size (); ++l) {
-    BatchNormCache<Scalar>* c = cache (&Tape::head_layers, l);
-    Matrix& z = output (x, c);
-    linearForward (*x, linear (head_slots_[l]), z, threads, false);
-    x = activate (head_slots_[l], z, c);
-  }
-
-  Matrix raw;
-  linearForward (*x, linear (output_slots_), raw, threads);
-  normalizeRows (raw, embedding);
-  if (training) {
+  Matrix head_global;
+  globalLayers (pooled, tape, head_global, threads);
+  headLayers (features, offsets, head_global, tape, ping, pong, embedding, threads);
+  if (tape) {
     tape->argmax = std::move (argmax);
     tape->pooled = std::move (pooled);
-    tape->raw = std::move (raw);
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <pcl/console/print.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pcl {
@@ -221,6 +222,27 @@ TrainingStep<Scalar>::stepFlops (std::size_t n_pairs, std::size_t n) const
     per_pair += 6 * r * nn * k + soft_map + 12 * r * nn * nn;
   }
   return flops + double (n_pairs) * per_pair;
+}
+
+template <typename Scalar>
+double
+TrainingStep<Scalar>::stepBytes (std::size_t n_pairs, std::size_t n) const
+{
+  const PointNetConfig& config = network_.getConfig ();
+  // Per point of the batch: its coordinates, the raw and normalised embedding and its
+  // gradient, and each per-point layer's normalised values and activations.
+  double per_point = 3.0 + 3.0 * double (config.embedding_size);
+  for (const std::vector<int>* widths : {&config.point_widths, &config.head_widths})
+    for (int width : *widths)
+      per_point += 2.0 * double (width);
+  const double points = double (n_pairs) * double (cloudsPerPair ()) * double (n), nn = double (n);
+  // A pair's soft maps and their gradients (X -> Y; and X -> Xf or Y -> Yf with flipped
+  // copies), the rows of the unsupervised estimator, and two n x n temporaries of the losses.
+  const double maps = cloudsPerPair () == 4 ? 4.0 : 2.0;
+  double rows = 0.0;
+  if (options_.objective == Objective::UNSUP)
+    rows = options_.comm_rows <= 0 ? nn : std::min (nn, double (options_.comm_rows));
+  return double (sizeof (Scalar)) * (points * per_point + (maps + 2.0) * nn * nn + 2.0 * rows * nn);
 }
 
 }  // namespace symmatch
