@@ -47,7 +47,7 @@ if(SYMMATCH_NATIVE)
   target_compile_options(pcl_symmatch_kernels PRIVATE -march=native)
 endif()
 # GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics headers.
-target_compile_options(pcl_symmatch_kernels PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
+target_compile_options(pcl_symmatch_kernels PRIVATE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -1,4 +1,5 @@
 #include <pcl/symmatch/atomic_file.h>
+#include <pcl/symmatch/byte_stream.h>
 #include <pcl/symmatch/shape_io.h>
 
 #include <pcl/io/lzf.h>
@@ -63,13 +64,7 @@ private:
 std::string
 shown (std::string_view token)
 {
-  constexpr std::size_t kMaxShown = 32;
-  std::string text = "'";
-  for (std::size_t i = 0; i < token.size () && i < kMaxShown; ++i) {
-    const unsigned char c = static_cast<unsigned char> (token[i]);
-    text += (c >= 0x20 && c < 0x7f) ? static_cast<char> (c) : '?';
-  }
-  return text + (token.size () > kMaxShown ? "...'" : "'");
+  return "'" + printableText (token, 32) + "'";
 }
 
 /** \brief The lines of a text, without their '\n' or "\r\n", numbered from 1. */

@@ -257,7 +257,8 @@ Trainer::deserializeState (const std::string& bytes, std::string& error)
     return false;
   }
   if (description != options_.describe ()) {
-    error = "the run had other options (" + description + "; now: " + options_.describe () + ")";
+    // The description comes from the file: shown printable, so that the error stays one line.
+    error = "the run had other options (" + printableText (description, 400) + "; now: " + options_.describe () + ")";
     return false;
   }
   if (key != shapesKey (shapes_)) {

@@ -4,10 +4,25 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace pcl {
 namespace symmatch {
+
+/** \brief Text read from a file as it may appear in a one-line message: bytes outside
+ * printable ASCII become '?', and text longer than max_length is cut and ends in "...".
+ */
+inline std::string
+printableText (std::string_view text, std::size_t max_length = std::string::npos)
+{
+  std::string shown;
+  for (std::size_t i = 0; i < text.size () && i < max_length; ++i) {
+    const unsigned char c = static_cast<unsigned char> (text[i]);
+    shown += (c >= 0x20 && c < 0x7f) ? static_cast<char> (c) : '?';
+  }
+  return text.size () > max_length ? shown + "..." : shown;
+}
 
 /** \brief Appends little-endian fields whatever the host byte order: the encoding of the
  * project's binary files (models, training checkpoints).
