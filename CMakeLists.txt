@@ -18,6 +18,9 @@ if(SYMMATCH_SANITIZE OR SYMMATCH_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The part of the suite scripts/test.sh runs in the sanitizer build (doc/robustness.md): the
+# suites and fuzz replays that depend on this target carry the ctest label sanitize_ci.
+add_custom_target(sanitize_ci)
 if(SYMMATCH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "SYMMATCH_FUZZ needs clang's libFuzzer: configure with CC=clang CXX=clang++ (scripts/fuzz.sh does)")

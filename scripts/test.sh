@@ -1,13 +1,34 @@
 #!/usr/bin/env bash
-# The project's test command: install deps, configure (Release), build, run ctest.
-# Build dir: build/ under the repo root, or $SYMMATCH_BUILD_DIR. Exits with ctest's status.
+# The project's test command: install deps, configure (Release), build, run ctest; then
+# build the sanitizer configuration (AddressSanitizer + UBSan) and run its part of the suite
+# there (label sanitize_ci; doc/robustness.md). SYMMATCH_SANITIZE_ALL=1 runs the whole suite
+# there instead; SYMMATCH_SANITIZE_ALL=0 leaves the sanitizer build out.
+# Build dirs: build/ and build-sanitize/ under the repo root, or $SYMMATCH_BUILD_DIR and
+# $SYMMATCH_SANITIZE_BUILD_DIR. Exits non-zero if any test fails.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 BUILD_DIR="${SYMMATCH_BUILD_DIR:-$ROOT/build}"
+SANITIZE_DIR="${SYMMATCH_SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}"
+SANITIZE_ALL="${SYMMATCH_SANITIZE_ALL:-}"
 
 scripts/install_deps.sh
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD_DIR" -j"$(nproc)"
-exec ctest --test-dir "$BUILD_DIR" --output-on-failure --timeout 600
+ctest --test-dir "$BUILD_DIR" --output-on-failure --timeout 600
+[[ "$SANITIZE_ALL" == 0 ]] && exit 0
+
+cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSYMMATCH_SANITIZE=ON -DSYMMATCH_BUILD_BENCHMARKS=OFF
+# Whole stacks, so that the suppressions (Open MPI's own allocations) match.
+export LSAN_OPTIONS="suppressions=$ROOT/test/lsan.supp:fast_unwind_on_malloc=0"
+export UBSAN_OPTIONS="print_stacktrace=1"
+if [[ "$SANITIZE_ALL" == 1 ]]; then
+  cmake --build "$SANITIZE_DIR" -j"$(nproc)"
+  exec ctest --test-dir "$SANITIZE_DIR" --output-on-failure --timeout 1800
+fi
+cmake --build "$SANITIZE_DIR" -j"$(nproc)" --target sanitize_ci
+# The one short training of test_training_step takes 7 minutes under the sanitizers; the
+# whole-suite run above covers it.
+exec ctest --test-dir "$SANITIZE_DIR" -L sanitize_ci -E ShortTrainingOnSyntheticFiguresLearnsTheMap \
+  --output-on-failure --timeout 1200

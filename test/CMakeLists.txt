@@ -1,19 +1,34 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The suites of the readers, the numeric core and the estimators: what scripts/test.sh runs
+# under the sanitizers (the rest, the programs' suites, would take it past half an hour).
+set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_shape_io test_model_file test_dataset
+  test_layers test_losses test_soft_map test_point_net test_training_step test_trainer test_embedding_model
+  test_embedding_estimation test_embedding_correspondence_estimation)
+
 # Every test/test_*.cpp is one gtest suite, linked against the library.
 file(GLOB SYMMATCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${SYMMATCH_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE pcl_symmatch GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600)
+  set(labels "")
+  if(name IN_LIST SYMMATCH_SANITIZE_CI_SUITES)
+    set(labels sanitize_ci)
+    add_dependencies(sanitize_ci ${name})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600 LABELS "${labels}")
 endforeach()
 
 # Downstream test: install the package and build a consumer with find_package(pcl_symmatch).
+set(consumer_flags "")
+if(SYMMATCH_SANITIZE)
+  set(consumer_flags "-fsanitize=address,undefined")
+endif()
 add_test(NAME downstream_find_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream_test.sh
-          ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/downstream_work)
+          ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/downstream_work "${consumer_flags}")
 # ctest doesn't build: report "Not Run" instead of an install error when the library is missing.
 set_tests_properties(downstream_find_package PROPERTIES
   REQUIRED_FILES $<TARGET_FILE:pcl_symmatch> TIMEOUT 600)

@@ -136,6 +136,9 @@ TEST_F (TrainAppTest, SigkillAtRandomMomentsNeverLeavesABrokenCheckpoint)
   int inside_writes = 0;
   for (int round = 0; round < 6; ++round) {
     const pid_t pid = start (args + (started ? "-resume " : "") + path ("k.model"));
+    // The first kill waits for the first checkpoint, however slow the build (sanitizers).
+    for (int waited = 0; !started && !fs::exists (path ("k.checkpoint")) && waited < 3000; ++waited)
+      std::this_thread::sleep_for (std::chrono::milliseconds (100));
     std::this_thread::sleep_for (std::chrono::milliseconds (1200 + std::rand () % 1500));
     ::kill (pid, SIGKILL);
     EXPECT_EQ (waitFor (pid), 128 + SIGKILL);
