@@ -2,10 +2,10 @@
 
 #include <pcl/common/point_tests.h>
 #include <pcl/filters/farthest_point_sampling.h>
-#include <pcl/filters/random_sample.h>
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -61,23 +61,20 @@ subsample (const pcl::PointCloud<pcl::PointXYZ>& cloud, int count, Subsampling m
     std::iota (indices.begin (), indices.end (), 0);
     return indices;
   }
-  // The filters only read the cloud during this call, so they may borrow it without a copy.
+  if (method == Subsampling::RANDOM) {
+    // Not pcl::RandomSample: it draws from std::rand, the process-wide generator, so any
+    // other thread calling rand (another trainer, a rank of a threaded run) changes its sample.
+    indices = random.sampleWithoutReplacement (n, count);
+    std::sort (indices.begin (), indices.end ());
+    return indices;
+  }
+  // The filter only reads the cloud during this call, so it may borrow it without a copy.
   const pcl::PointCloud<pcl::PointXYZ>::ConstPtr borrowed (&cloud, [] (const pcl::PointCloud<pcl::PointXYZ>*) {});
-  const unsigned int seed = static_cast<unsigned int> (random.next () >> 32);
-  if (method == Subsampling::FARTHEST_POINT) {
-    pcl::FarthestPointSampling<pcl::PointXYZ> filter;
-    filter.setInputCloud (borrowed);
-    filter.setSample (std::size_t (count));
-    filter.setSeed (seed);
-    filter.filter (indices);
-  }
-  else {
-    pcl::RandomSample<pcl::PointXYZ> filter;
-    filter.setInputCloud (borrowed);
-    filter.setSample (static_cast<unsigned int> (count));
-    filter.setSeed (seed);
-    filter.filter (indices);
-  }
+  pcl::FarthestPointSampling<pcl::PointXYZ> filter;
+  filter.setInputCloud (borrowed);
+  filter.setSample (std::size_t (count));
+  filter.setSeed (static_cast<unsigned int> (random.next () >> 32));
+  filter.filter (indices);
   return indices;
 }
 

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # The suites of the readers, the numeric core and the estimators: what scripts/test.sh runs
 # under the sanitizers (the rest, the programs' suites, would take it past half an hour).
-set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_shape_io test_model_file test_dataset
+set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_gemm test_shape_io test_model_file test_dataset
   test_layers test_losses test_soft_map test_point_net test_training_step test_trainer test_embedding_model
   test_embedding_estimation test_embedding_correspondence_estimation)
 

@@ -5,10 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <set>
+#include <thread>
 
 using namespace pcl::symmatch;
 
@@ -110,6 +113,31 @@ TEST (Augmentation, SubsampleGivesDistinctSeededIndices)
     EXPECT_NE (subsample (cloud, 200, method, c), first);
     // The generator moves on: the next sample differs from the first.
     EXPECT_NE (subsample (cloud, 200, method, a), first);
+  }
+}
+
+TEST (Augmentation, SubsamplesDoNotDependOnOtherThreadsDrawingFromStdRand)
+{
+  // pcl::RandomSample's std::rand made the ranks of a threaded data-parallel run disturb each
+  // other's samples.
+  const Cloud cloud = sphere (3);
+  for (const Subsampling method : {Subsampling::RANDOM, Subsampling::FARTHEST_POINT}) {
+    Random serial_random (5);
+    std::vector<std::vector<int>> serial;
+    for (int i = 0; i < 200; ++i)
+      serial.push_back (subsample (cloud, 300, method, serial_random));
+    std::atomic<bool> done (false);
+    std::thread other ([&done] {
+      while (!done)
+        std::rand ();
+    });
+    Random random (5);
+    int differing = 0;
+    for (int i = 0; i < 200; ++i)
+      differing += subsample (cloud, 300, method, random) != serial[std::size_t (i)];
+    done = true;
+    other.join ();
+    EXPECT_EQ (differing, 0) << subsamplingName (method);
   }
 }
 

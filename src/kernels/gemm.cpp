@@ -4,12 +4,35 @@
 
 #include <Eigen/Core>
 
+#include <omp.h>
+
 #include <algorithm>
 
 namespace pcl {
 namespace symmatch {
 
 namespace {
+
+/** Sets the calling thread's OpenMP thread count for one scope. Eigen's own count
+ * (Eigen::setNbThreads) is one global shared by every thread, so concurrent callers asking
+ * for different counts would race on it and run (and block) their products with each
+ * other's; left unset, Eigen reads OpenMP's count, which is the calling thread's own.
+ */
+class ThreadCountScope
+{
+public:
+  explicit ThreadCountScope (int threads) : saved_ (omp_get_max_threads ())
+  {
+    omp_set_num_threads (threads < 1 ? 1 : threads);
+  }
+  ~ThreadCountScope () { omp_set_num_threads (saved_); }
+  ThreadCountScope (const ThreadCountScope&) = delete;
+  ThreadCountScope&
+  operator= (const ThreadCountScope&) = delete;
+
+private:
+  int saved_;
+};
 
 template <typename Scalar>
 void
@@ -18,7 +41,7 @@ gemmImpl (Eigen::Index m, Eigen::Index n, Scalar alpha, const GemmOperand<Scalar
 {
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   using ConstMap = Eigen::Map<const Matrix, 0, Eigen::OuterStride<>>;
-  Eigen::setNbThreads (threads < 1 ? 1 : threads);
+  const ThreadCountScope thread_count (threads);
   const ConstMap am (a.data, a.rows, a.cols, Eigen::OuterStride<> (a.stride));
   const ConstMap bm (b.data, b.rows, b.cols, Eigen::OuterStride<> (b.stride));
   Eigen::Map<Matrix, 0, Eigen::OuterStride<>> c (c_data, m, n, Eigen::OuterStride<> (ldc));

@@ -14,7 +14,7 @@ namespace symmatch {
 /** \brief How the points of a training cloud are drawn from a shape's vertices. */
 enum class Subsampling
 {
-  RANDOM,         //!< uniformly at random (pcl::RandomSample)
+  RANDOM,         //!< uniformly at random, without replacement
   FARTHEST_POINT  //!< farthest point sampling, spread evenly (pcl::FarthestPointSampling)
 };
 
@@ -48,12 +48,10 @@ struct AugmentationOptions
 bool
 checkAugmentation (const AugmentationOptions& options, std::string& error);
 
-/** \brief count indices of distinct points of cloud, drawn with pcl::RandomSample (ascending)
- * or pcl::FarthestPointSampling (in the order picked), seeded from random. count >= the
- * cloud's size gives all indices in order, count <= 0 none.
- *
- * pcl::RandomSample draws from std::rand, whose state is global: for reproducible samples,
- * do not run RANDOM subsampling in several threads at once.
+/** \brief count indices of distinct points of cloud, drawn uniformly (ascending) or by
+ * pcl::FarthestPointSampling (in the order picked), from random alone: no global state, so
+ * samples are reproducible whatever other threads do. count >= the cloud's size gives all
+ * indices in order, count <= 0 none.
  */
 std::vector<int>
 subsample (const pcl::PointCloud<pcl::PointXYZ>& cloud, int count, Subsampling method, Random& random);
