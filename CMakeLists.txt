@@ -66,7 +66,7 @@ target_link_libraries(pcl_symmatch PUBLIC pcl_symmatch_kernels ${PCL_LIBRARIES} 
 target_include_directories(pcl_symmatch SYSTEM PRIVATE ${SPECTRA_INCLUDE_DIR})
 target_compile_options(pcl_symmatch PRIVATE -Wall -Wextra)
 # The model the apps use by default (models/README.md says which data trained it).
-set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/synthetic_sup.model)
+set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup.model)
 set(SYMMATCH_MODEL_DIR ${CMAKE_INSTALL_DATADIR}/pcl_symmatch/models)
 file(RELATIVE_PATH SYMMATCH_MODEL_FROM_LIBDIR ${CMAKE_INSTALL_FULL_LIBDIR}
   ${CMAKE_INSTALL_FULL_DATADIR}/pcl_symmatch/models/default.model)

@@ -1,11 +1,14 @@
 #include <pcl/symmatch/command_line.h>
 
+#include <pcl/symmatch/byte_stream.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <string_view>
 
 namespace pcl {
 namespace symmatch {
@@ -19,6 +22,16 @@ checkCommandLine (int argc, const char* const* argv, const std::vector<std::stri
   };
   positional.clear ();
   std::vector<std::string> seen;
+  // Arguments reappear in messages (paths, values): a newline in one would split a message
+  // in two. No real path or value needs a control character.
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (std::any_of (arg.begin (), arg.end (), [] (char c) { return std::iscntrl (static_cast<unsigned char> (c)); })) {
+      error = "argument " + std::to_string (i) + " holds a control character (a newline?): '" +
+              printableText (arg, 40) + "'";
+      return false;
+    }
+  }
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     // A lone "-" or a negative number is an ordinary argument, not an option.

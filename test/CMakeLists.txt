@@ -51,8 +51,10 @@ symmatch_expect_failure(match_bad_zoomout_k1 "-zoomout_k1 (5) must be at least -
 symmatch_expect_failure(symmetry_bad_zoomout_step "-zoomout_step must be at least 1"
   $<TARGET_FILE:pcl_symmatch_symmetry> -zoomout -zoomout_step 0 a.ply)
 
-# test_apps runs the programs themselves.
+# test_apps runs the programs themselves, on synthetic figures: the tests that measure their
+# maps name the model that knows those figures, whichever model is the default.
 target_compile_definitions(test_apps PRIVATE
+  SYNTHETIC_MODEL="${CMAKE_SOURCE_DIR}/models/synthetic_sup.model"
   MATCH_APP="$<TARGET_FILE:pcl_symmatch_match>"
   SYMMETRY_APP="$<TARGET_FILE:pcl_symmatch_symmetry>"
   FIGURE_APP="$<TARGET_FILE:pcl_symmatch_figure>")

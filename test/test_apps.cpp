@@ -48,6 +48,7 @@ protected:
 
   TemporaryDirectory directory_{"test_apps"};
   std::string dir_;
+  const std::string synthetic_model_ = std::string ("-model ") + SYNTHETIC_MODEL + " ";
 };
 
 std::vector<int>
@@ -64,8 +65,8 @@ readMap (const std::string& path)
 TEST_F (AppsTest, MatchWritesMapAndPicture)
 {
   ASSERT_FALSE (getDefaultModelPath ().empty ());
-  const test::RunResult result = run (MATCH_APP, "-map " + path ("ab.map") + " -colored " + path ("ab.ply") + " " +
-                                               path ("a.ply") + " " + path ("b.ply"));
+  const test::RunResult result = run (MATCH_APP, synthetic_model_ + "-map " + path ("ab.map") + " -colored " +
+                                                     path ("ab.ply") + " " + path ("a.ply") + " " + path ("b.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
   const std::vector<int> map = readMap (path ("ab.map"));
   ASSERT_EQ (map.size (), 800u);
@@ -74,7 +75,7 @@ TEST_F (AppsTest, MatchWritesMapAndPicture)
   ASSERT_TRUE (loadShape (path ("b.ply"), target, error));
   ASSERT_TRUE (loadShape (path ("ab.ply"), picture, error));
   EXPECT_EQ (picture.size (), 1600u);
-  // The default model knows these figures: matches land near the true point (the identity).
+  // The synthetic model knows these figures: matches land near the true point (the identity).
   double total = 0;
   for (int i = 0; i < 800; ++i) {
     ASSERT_GE (map[i], 0);
@@ -85,8 +86,8 @@ TEST_F (AppsTest, MatchWritesMapAndPicture)
 
 TEST_F (AppsTest, SymmetryWritesMapAndPicture)
 {
-  const test::RunResult result =
-      run (SYMMETRY_APP, "-map " + path ("a.map") + " -colored " + path ("a_sym.ply") + " " + path ("a.ply"));
+  const test::RunResult result = run (SYMMETRY_APP, synthetic_model_ + "-map " + path ("a.map") + " -colored " +
+                                                        path ("a_sym.ply") + " " + path ("a.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
   const std::vector<int> map = readMap (path ("a.map")), truth = readMap (path ("a.sym"));
   ASSERT_EQ (map.size (), 800u);
@@ -122,10 +123,11 @@ TEST_F (AppsTest, ZoomOutRefinesMatchAndSymmetry)
   std::vector<int> truth (800);
   std::iota (truth.begin (), truth.end (), 0);
 
-  test::RunResult result = run (MATCH_APP, "-map " + path ("plain.map") + " " + path ("a.ply") + " " + path ("b.ply"));
+  test::RunResult result =
+      run (MATCH_APP, synthetic_model_ + "-map " + path ("plain.map") + " " + path ("a.ply") + " " + path ("b.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
-  result = run (MATCH_APP, "-zoomout -truth " + path ("ab.truth") + " -map " + path ("zo.map") + " " + path ("a.ply") +
-                               " " + path ("b.ply"));
+  result = run (MATCH_APP, synthetic_model_ + "-zoomout -truth " + path ("ab.truth") + " -map " + path ("zo.map") +
+                               " " + path ("a.ply") + " " + path ("b.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
   const std::vector<int> refined = readMap (path ("zo.map"));
   ASSERT_EQ (refined.size (), 800u);
@@ -134,10 +136,10 @@ TEST_F (AppsTest, ZoomOutRefinesMatchAndSymmetry)
   EXPECT_LT (refined_error, 0.7 * plain_error);
 
   const std::vector<int> mirror = readMap (path ("a.sym"));
-  result = run (SYMMETRY_APP, "-map " + path ("plain.sym") + " " + path ("a.ply"));
+  result = run (SYMMETRY_APP, synthetic_model_ + "-map " + path ("plain.sym") + " " + path ("a.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
-  result = run (SYMMETRY_APP, "-zoomout -zoomout_k0 10 -zoomout_k1 60 -zoomout_step 10 -truth " + path ("a.sym") +
-                                  " -map " + path ("zo.sym") + " " + path ("a.ply"));
+  result = run (SYMMETRY_APP, synthetic_model_ + "-zoomout -zoomout_k0 10 -zoomout_k1 60 -zoomout_step 10 -truth " +
+                                  path ("a.sym") + " -map " + path ("zo.sym") + " " + path ("a.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
   const double plain_symmetry = mean (a, readMap (path ("plain.sym")), mirror);
   const double refined_symmetry = mean (a, readMap (path ("zo.sym")), mirror);

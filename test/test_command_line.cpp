@@ -44,6 +44,17 @@ TEST (CommandLine, RefusesUnknownMissingAndRepeatedOptions)
   EXPECT_EQ (error, "option -zoomout given twice");
 }
 
+TEST (CommandLine, RefusesControlCharactersThatWouldSplitAMessage)
+{
+  std::vector<std::string> positional;
+  std::string error;
+  EXPECT_FALSE (check ({"-model", "m\nx", "a.ply"}, positional, error));
+  EXPECT_EQ (error, "argument 2 holds a control character (a newline?): 'm?x'");
+  EXPECT_FALSE (check ({"a\tb.ply"}, positional, error));
+  EXPECT_EQ (error.find ('\t'), std::string::npos);
+  EXPECT_TRUE (check ({"caf\xc3\xa9.ply"}, positional, error)) << error;  // UTF-8 is no control character
+}
+
 TEST (CommandLine, NumbersAreReadWholeAndFinite)
 {
   const auto number = [] (const char* text, double& value, std::string& error) {

@@ -8,7 +8,9 @@ namespace symmatch {
 
 /** \brief Checks a command line in pcl::console style (options as "-name value", switches as
  * "-name") against the options and switches a program knows, and collects the other
- * arguments. Returns false with a one-line reason for an unknown option or a missing value.
+ * arguments. Returns false with a one-line reason for an unknown option, a missing value or
+ * an argument holding a control character (which would break that one line wherever the
+ * argument is quoted later).
  * Numbers are then read with readNumberOption or readIntegerOption, words with
  * pcl::console::parse_argument.
  */
