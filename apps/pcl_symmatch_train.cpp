@@ -60,6 +60,8 @@ printUsage (const char* program)
               "  -noise F              Gaussian noise sigma as a fraction of the height (default 0: off)\n"
               "  -outliers F           fraction of points replaced by uniform ones in the box (default 0)\n"
               "  -rotation F           largest random rotation about the up axis, radians (default 0)\n"
+              "  -mirror F             probability that a cloud is its shape's mirror image, its ground\n"
+              "                        truth carried over by the symmetry (needs it; default 0: off)\n"
               "  -validation_shapes N  the last N training shapes are held out for validation (default 8)\n"
               "  -validation_pairs N   validation pairs (default 20)\n"
               "  -validation_rows N    ground-truth rows measured per pair (default 1000)\n"
@@ -174,6 +176,7 @@ main (int argc, char** argv)
                                                "-noise",
                                                "-outliers",
                                                "-rotation",
+                                               "-mirror",
                                                "-validation_shapes",
                                                "-validation_pairs",
                                                "-validation_rows",
@@ -217,7 +220,8 @@ main (int argc, char** argv)
       !program::readOption (argc, argv, "-lr", 0.0, options.learning_rate) ||
       !program::readOption (argc, argv, "-noise", 0.0, options.augmentation.noise) ||
       !program::readOption (argc, argv, "-outliers", 0.0, options.augmentation.outliers) ||
-      !program::readOption (argc, argv, "-rotation", 0.0, options.augmentation.rotation))
+      !program::readOption (argc, argv, "-rotation", 0.0, options.augmentation.rotation) ||
+      !program::readOption (argc, argv, "-mirror", 0.0, options.augmentation.mirror))
     return 1;
   int k = 20, iterations = 10000, comm_rows = 256, validation_shapes = 8, validation_pairs = 20, validation_rows = 1000,
       validate_every = 250, checkpoint_every = 100, seed = 1, threads = 0;

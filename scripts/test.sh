@@ -16,19 +16,24 @@ SANITIZE_ALL="${SYMMATCH_SANITIZE_ALL:-}"
 scripts/install_deps.sh
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD_DIR" -j"$(nproc)"
-ctest --test-dir "$BUILD_DIR" --output-on-failure --timeout 600
+# The suites run side by side (they are independent; the threaded ones ask for their own counts).
+JOBS="$(nproc)"
+ctest --test-dir "$BUILD_DIR" -j"$JOBS" --output-on-failure --timeout 600
 [[ "$SANITIZE_ALL" == 0 ]] && exit 0
 
-cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSYMMATCH_SANITIZE=ON -DSYMMATCH_BUILD_BENCHMARKS=OFF
+# Line tables (-g1) are all the sanitizers' reports need; full debug info of PCL's templates
+# would only slow this build, the longest part of the command.
+cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+  -DSYMMATCH_SANITIZE=ON -DSYMMATCH_BUILD_BENCHMARKS=OFF
 # Whole stacks, so that the suppressions (Open MPI's own allocations) match.
 export LSAN_OPTIONS="suppressions=$ROOT/test/lsan.supp:fast_unwind_on_malloc=0"
 export UBSAN_OPTIONS="print_stacktrace=1"
 if [[ "$SANITIZE_ALL" == 1 ]]; then
   cmake --build "$SANITIZE_DIR" -j"$(nproc)"
-  exec ctest --test-dir "$SANITIZE_DIR" --output-on-failure --timeout 1800
+  exec ctest --test-dir "$SANITIZE_DIR" -j"$JOBS" --output-on-failure --timeout 1800
 fi
 cmake --build "$SANITIZE_DIR" -j"$(nproc)" --target sanitize_ci
 # The one short training of test_training_step takes 7 minutes under the sanitizers; the
 # whole-suite run above covers it.
-exec ctest --test-dir "$SANITIZE_DIR" -L sanitize_ci -E ShortTrainingOnSyntheticFiguresLearnsTheMap \
+exec ctest --test-dir "$SANITIZE_DIR" -j"$JOBS" -L sanitize_ci -E ShortTrainingOnSyntheticFiguresLearnsTheMap \
   --output-on-failure --timeout 1200

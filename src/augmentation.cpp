@@ -46,6 +46,10 @@ checkAugmentation (const AugmentationOptions& options, std::string& error)
     error = "augmentation rotation must be finite and >= 0, not " + std::to_string (options.rotation);
     return false;
   }
+  if (!(options.mirror >= 0 && options.mirror <= 1)) {
+    error = "augmentation mirror probability must be in [0, 1], not " + std::to_string (options.mirror);
+    return false;
+  }
   return true;
 }
 

@@ -55,7 +55,8 @@ TrainerOptions::describe () const
          std::to_string (loss.flip_axis) + ", pairs " + std::to_string (pairs) + ", points " + std::to_string (points) +
          ", lr " + formatNumber (learning_rate) + ", cosine " + std::to_string (cosine_iterations) + ", subsampling " + subsamplingName (augmentation.subsampling) +
          ", noise " + formatNumber (augmentation.noise) + ", outliers " + formatNumber (augmentation.outliers) +
-         ", rotation " + formatNumber (augmentation.rotation) + ", seed " + std::to_string (seed) + ", threads " +
+         ", rotation " + formatNumber (augmentation.rotation) + ", mirror " + formatNumber (augmentation.mirror) +
+         ", seed " + std::to_string (seed) + ", threads " +
          std::to_string (threads);
 }
 
@@ -126,10 +127,11 @@ Trainer::setShapes (std::vector<TrainingShape> shapes, std::string& error)
     error = "training needs at least 2 shapes, got " + std::to_string (shapes.size ());
     return false;
   }
-  if (needsSymmetry ())
+  if (needsSymmetry () || options_.augmentation.mirror > 0)
     for (const TrainingShape& shape : shapes)
       if (shape.symmetric_vertex.size () != shape.vertices.size ()) {
-        error = std::string ("objective ") + objectiveName (options_.loss.objective) +
+        error = (needsSymmetry () ? std::string ("objective ") + objectiveName (options_.loss.objective)
+                                  : std::string ("mirror augmentation")) +
                 " needs symmetry ground truth, and shape " + shape.name + " has none";
         return false;
       }

@@ -34,7 +34,7 @@ shapeProblem (const TrainingShape& shape, int points, bool with_symmetry)
   if (!with_symmetry)
     return {};
   if (shape.symmetric_vertex.size () != shape.vertices.size ())
-    return where + "symmetry asked for, but the shape has no symmetric vertices";
+    return where + "symmetry (or mirror augmentation) asked for, but the shape has no symmetric vertices";
   for (int v = 0; v < n; ++v)
     if (shape.symmetric_vertex[v] < 0 || shape.symmetric_vertex[v] >= n)
       return where + "vertex " + std::to_string (v) + " has symmetric vertex " +
@@ -86,17 +86,23 @@ private:
   std::vector<float> squared_;
 };
 
-/** Augments a copy of the clean sampled points and normalises it as the model's input. */
+/** Augments a copy of the clean sampled points and normalises it as the model's input,
+ * mirrored (x -> -x, as the loss makes its flipped clouds) when asked.
+ */
 bool
 networkInput (const pcl::PointCloud<pcl::PointXYZ>& clean, const AugmentationOptions& augmentation,
-              const InputNormalization& normalization, Random& random, MatrixT<float>& out)
+              const InputNormalization& normalization, bool mirrored, Random& random, MatrixT<float>& out)
 {
   pcl::PointCloud<pcl::PointXYZ> cloud = clean;
   augment (cloud, augmentation, random);
   Eigen::MatrixXf points (Eigen::Index (cloud.size ()), 3);
   for (std::size_t k = 0; k < cloud.size (); ++k)
     points.row (Eigen::Index (k)) = cloud[k].getVector3fMap ().transpose ();
-  return normalization.apply (points, out);
+  if (!normalization.apply (points, out))
+    return false;
+  if (mirrored)
+    out.col (0) = -out.col (0);
+  return true;
 }
 
 }  // namespace
@@ -112,8 +118,9 @@ makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, co
   }
   if (!checkAugmentation (augmentation, error) || !normalization.isValid (error))
     return false;
+  const bool mirroring = augmentation.mirror > 0;
   for (const TrainingShape* shape : {&x, &y}) {
-    error = shapeProblem (*shape, points, with_symmetry);
+    error = shapeProblem (*shape, points, with_symmetry || mirroring);
     if (!error.empty ())
       return false;
   }
@@ -123,13 +130,20 @@ makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, co
     return false;
   }
 
+  // Drawn only when mirroring, so that runs without it keep their random stream.
+  const bool mirror_x = mirroring && random.uniform () < augmentation.mirror;
+  const bool mirror_y = mirroring && random.uniform () < augmentation.mirror;
   const std::vector<int> sx = subsample (x.vertices, points, augmentation.subsampling, random);
   const std::vector<int> sy = subsample (y.vertices, points, augmentation.subsampling, random);
   SampledPoints sampled_x (x, sx), sampled_y (y, sy);
   TrainingPair<float> result;
   result.map_xy.resize (sx.size ());
-  for (std::size_t k = 0; k < sx.size (); ++k)
-    result.map_xy[k] = sampled_y.nearest (correspondingVertex (x, y, sx[k]));
+  for (std::size_t k = 0; k < sx.size (); ++k) {
+    // In a mirror image every vertex stands where its symmetric vertex stood, and takes its part.
+    const int part = mirror_x ? x.symmetric_vertex[sx[k]] : sx[k];
+    const int image = correspondingVertex (x, y, part);
+    result.map_xy[k] = sampled_y.nearest (mirror_y ? y.symmetric_vertex[image] : image);
+  }
   if (with_symmetry) {
     result.sym_x.resize (sx.size ());
     result.sym_y.resize (sy.size ());
@@ -138,8 +152,8 @@ makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, co
     for (std::size_t k = 0; k < sy.size (); ++k)
       result.sym_y[k] = sampled_y.nearest (y.symmetric_vertex[sy[k]]);
   }
-  if (!networkInput (sampled_x.points (), augmentation, normalization, random, result.x) ||
-      !networkInput (sampled_y.points (), augmentation, normalization, random, result.y)) {
+  if (!networkInput (sampled_x.points (), augmentation, normalization, mirror_x, random, result.x) ||
+      !networkInput (sampled_y.points (), augmentation, normalization, mirror_y, random, result.y)) {
     error = "shapes '" + x.name + "', '" + y.name + "': a sampled cloud could not be normalised (all points coincide)";
     return false;
   }

@@ -70,31 +70,24 @@ TEST (Augmentation, CheckRefusesOutOfRangeStrengths)
   std::string error;
   EXPECT_TRUE (checkAugmentation (AugmentationOptions (), error));
   const double nan = std::numeric_limits<double>::quiet_NaN (), inf = std::numeric_limits<double>::infinity ();
-  for (const double noise : {-0.1, nan, inf}) {
-    AugmentationOptions options;
-    options.noise = noise;
-    error.clear ();
-    EXPECT_FALSE (checkAugmentation (options, error)) << noise;
-    EXPECT_FALSE (error.empty ());
-  }
-  for (const double outliers : {-0.1, 1.0, nan}) {
-    AugmentationOptions options;
-    options.outliers = outliers;
-    error.clear ();
-    EXPECT_FALSE (checkAugmentation (options, error)) << outliers;
-    EXPECT_FALSE (error.empty ());
-  }
-  for (const double rotation : {-0.1, nan, inf}) {
-    AugmentationOptions options;
-    options.rotation = rotation;
-    error.clear ();
-    EXPECT_FALSE (checkAugmentation (options, error)) << rotation;
-    EXPECT_FALSE (error.empty ());
-  }
+  const auto expect_refused = [&error] (double AugmentationOptions::*strength, std::initializer_list<double> values) {
+    for (const double value : values) {
+      AugmentationOptions options;
+      options.*strength = value;
+      error.clear ();
+      EXPECT_FALSE (checkAugmentation (options, error)) << value;
+      EXPECT_FALSE (error.empty ());
+    }
+  };
+  expect_refused (&AugmentationOptions::noise, {-0.1, nan, inf});
+  expect_refused (&AugmentationOptions::outliers, {-0.1, 1.0, nan});
+  expect_refused (&AugmentationOptions::rotation, {-0.1, nan, inf});
+  expect_refused (&AugmentationOptions::mirror, {-0.1, 1.5, nan});
   AugmentationOptions fine;
   fine.noise = 0.0059;
   fine.outliers = 0.999;
   fine.rotation = 3.2;
+  fine.mirror = 1;
   EXPECT_TRUE (checkAugmentation (fine, error)) << error;
 }
 

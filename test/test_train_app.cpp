@@ -204,6 +204,7 @@ TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
                  "more than the memory limit of 4.0 GB");
   expectFailure (folder + "-points 10 " + path ("d.model"), "option -points given twice");
   expectFailure (folder + "-outliers 1 " + path ("d.model"), "outlier fraction");
+  expectFailure (folder + "-mirror 1.5 " + path ("d.model"), "mirror probability");
   expectFailure (folder + "-bogus 1 " + path ("d.model"), "unknown option");
   expectFailure (folder, "expected one output model path");
   expectFailure (folder + path ("no/such/d.model"), "no folder");

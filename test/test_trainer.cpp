@@ -320,6 +320,10 @@ TEST_F (TrainerTest, ObjectivesThatNeedSymmetryRefuseShapesWithoutIt)
   options.loss.objective = Objective::UNSUP;
   Trainer unsupervised (options, smallNetwork (), InputNormalization ());
   EXPECT_TRUE (unsupervised.setShapes (shapes (false), error)) << error;
+  options.augmentation.mirror = 0.5;
+  Trainer mirroring (options, smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (mirroring.setShapes (shapes (false), error));
+  EXPECT_NE (error.find ("mirror augmentation needs symmetry"), std::string::npos) << error;
   EXPECT_FALSE (unsupervised.setShapes ({figureShape (figure_, 1, false)}, error));
   EXPECT_NE (error.find ("at least 2 shapes"), std::string::npos) << error;
   LossValues values;

@@ -201,6 +201,65 @@ TEST (TrainingPairSampler, NormalisesAndAugmentsWithoutChangingTheGroundTruth)
   EXPECT_GT ((pair.x - scale * centred).rowwise ().norm ().mean (), 0.02f);
 }
 
+TEST (TrainingPairSampler, MirrorImagesCarryTheGroundTruthThroughTheSymmetry)
+{
+  // The sphere's symmetry rows with a lopsided body: the mirror image is not the shape itself,
+  // so a mirrored point kept with its own ground truth would land on the wrong side.
+  DatasetShape lopsided = mirroredSphere (2);
+  for (auto& point : lopsided.vertices)
+    if (point.x > 0)
+      point.getVector3fMap () = Eigen::Vector3f (1.5f * point.x, point.y + 0.2f, point.z);
+  const TrainingShape shape = trainingShape (lopsided);
+  const int n = int (shape.vertices.size ());
+  AugmentationOptions augmentation;
+  augmentation.mirror = 0.5;
+  int mirrored_clouds = 0, plain_clouds = 0;
+  for (int seed = 1; seed <= 16; ++seed) {
+    Random random {std::uint64_t (seed)};
+    TrainingPair<float> pair;
+    std::string error;
+    // All vertices, in order: point k of a cloud is vertex k or its mirror image.
+    ASSERT_TRUE (makeTrainingPair (shape, shape, n, augmentation, noNormalization (), true, random, pair, error))
+        << error;
+    bool mirrored[2];
+    for (int side = 0; side < 2; ++side) {
+      const Points& points = side == 0 ? pair.x : pair.y;
+      Points plain (n, 3);
+      for (int v = 0; v < n; ++v)
+        plain.row (v) = shape.vertices[v].getVector3fMap ().transpose ();
+      Points mirror = plain;
+      mirror.col (0) = -mirror.col (0);
+      mirrored[side] = points == mirror;
+      ASSERT_TRUE (mirrored[side] || points == plain) << "seed " << seed << ", side " << side;
+      (mirrored[side] ? mirrored_clouds : plain_clouds)++;
+    }
+    for (int k = 0; k < n; ++k) {
+      const int part = mirrored[0] ? shape.symmetric_vertex[k] : k;
+      const int image = mirrored[1] ? shape.symmetric_vertex[part] : part;
+      EXPECT_EQ (pair.map_xy[k], image) << "seed " << seed << ", point " << k;
+      EXPECT_EQ (pair.sym_x[k], shape.symmetric_vertex[k]) << "seed " << seed << ", point " << k;
+      EXPECT_EQ (pair.sym_y[k], shape.symmetric_vertex[k]) << "seed " << seed << ", point " << k;
+    }
+  }
+  EXPECT_GT (mirrored_clouds, 5);
+  EXPECT_GT (plain_clouds, 5);
+}
+
+TEST (TrainingPairSampler, WithoutMirroringNothingIsDrawnBeforeTheSample)
+{
+  // So runs made before mirror augmentation existed draw the same pairs, and still resume.
+  const TrainingShape shape = trainingShape (mirroredSphere (2));
+  Random random (9), reference (9);
+  TrainingPair<float> pair;
+  std::string error;
+  ASSERT_TRUE (
+      makeTrainingPair (shape, shape, 100, AugmentationOptions (), noNormalization (), true, random, pair, error))
+      << error;
+  const std::vector<int> sx = subsample (shape.vertices, 100, Subsampling::RANDOM, reference);
+  for (int k = 0; k < 100; ++k)
+    EXPECT_EQ (pair.x.row (k), shape.vertices[sx[k]].getVector3fMap ().transpose ()) << k;
+}
+
 TEST (TrainingPairSampler, DeterministicForASeed)
 {
   const TrainingShape shape = trainingShape (mirroredSphere (2));
@@ -235,7 +294,7 @@ TEST (TrainingPairSampler, BadInputIsAnError)
     AugmentationOptions augmentation;
     InputNormalization normalization;
   };
-  std::vector<Case> cases (10, Case{good, good});
+  std::vector<Case> cases (11, Case{good, good});
   cases[0].points = 43;
   cases[1].points = 0;
   cases[2].x = trainingShape (plain);  // symmetry asked for but absent
@@ -246,13 +305,15 @@ TEST (TrainingPairSampler, BadInputIsAnError)
   cases[7].y.row_vertex[2] = -1;
   cases[8].x.vertices[1].x = std::numeric_limits<float>::quiet_NaN ();
   cases[9].y.symmetric_vertex[0] = 42;
+  cases[10].y = trainingShape (plain);  // mirror images need the symmetry, even when not asked for
+  cases[10].augmentation.mirror = 0.5;
   for (std::size_t i = 0; i < cases.size (); ++i) {
     Random random (1);
     TrainingPair<float> pair;
     pair.map_xy = {7};
     std::string error;
     EXPECT_FALSE (makeTrainingPair (cases[i].x, cases[i].y, cases[i].points, cases[i].augmentation,
-                                    cases[i].normalization, true, random, pair, error))
+                                    cases[i].normalization, i != 10, random, pair, error))
         << "case " << i;
     EXPECT_FALSE (error.empty ()) << "case " << i;
     EXPECT_EQ (error.find ('\n'), std::string::npos);

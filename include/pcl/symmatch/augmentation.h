@@ -40,10 +40,19 @@ struct AugmentationOptions
    * centroid.
    */
   double rotation = 0.0;
+  /** \brief Probability that a training cloud is its shape's mirror image (x -> -x of the
+   * normalised input, the library frame's left/right reflection, as the loss flips its clouds),
+   * its ground truth carried over by the shape's symmetry: a mirrored point takes the part of
+   * its symmetric vertex (makeTrainingPair). Without it the
+   * network may tell left from right by cues of the pose (which leg is in front) that the
+   * mirror image reverses, so the symmetry found through the mirror swaps whole limbs on
+   * asymmetric poses. Needs the shapes' symmetry ground truth.
+   */
+  double mirror = 0.0;
 };
 
-/** \brief False with a one-line reason unless noise >= 0, 0 <= outliers < 1 and
- * rotation >= 0, all finite.
+/** \brief False with a one-line reason unless noise >= 0, 0 <= outliers < 1, rotation >= 0
+ * and 0 <= mirror <= 1, all finite.
  */
 bool
 checkAugmentation (const AugmentationOptions& options, std::string& error);
