@@ -56,8 +56,7 @@ TrainerOptions::describe () const
          ", lr " + formatNumber (learning_rate) + ", cosine " + std::to_string (cosine_iterations) + ", subsampling " + subsamplingName (augmentation.subsampling) +
          ", noise " + formatNumber (augmentation.noise) + ", outliers " + formatNumber (augmentation.outliers) +
          ", rotation " + formatNumber (augmentation.rotation) + ", mirror " + formatNumber (augmentation.mirror) +
-         ", seed " + std::to_string (seed) + ", threads " +
-         std::to_string (threads);
+         ", seed " + std::to_string (seed) + ", threads " + std::to_string (threads);
 }
 
 bool

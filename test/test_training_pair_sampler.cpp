@@ -247,7 +247,7 @@ TEST (TrainingPairSampler, MirrorImagesCarryTheGroundTruthThroughTheSymmetry)
 
 TEST (TrainingPairSampler, WithoutMirroringNothingIsDrawnBeforeTheSample)
 {
-  // So runs made before mirror augmentation existed draw the same pairs, and still resume.
+  // So that a run without mirroring draws the pairs it drew before the option existed.
   const TrainingShape shape = trainingShape (mirroredSphere (2));
   Random random (9), reference (9);
   TrainingPair<float> pair;

@@ -43,10 +43,10 @@ struct AugmentationOptions
   /** \brief Probability that a training cloud is its shape's mirror image (x -> -x of the
    * normalised input, the library frame's left/right reflection, as the loss flips its clouds),
    * its ground truth carried over by the shape's symmetry: a mirrored point takes the part of
-   * its symmetric vertex (makeTrainingPair). Without it the
-   * network may tell left from right by cues of the pose (which leg is in front) that the
-   * mirror image reverses, so the symmetry found through the mirror swaps whole limbs on
-   * asymmetric poses. Needs the shapes' symmetry ground truth.
+   * its symmetric vertex (makeTrainingPair). Without it the network may tell left from right
+   * by cues of the pose (which leg is in front) that the mirror image reverses, so the
+   * symmetry found through the mirror swaps whole limbs on asymmetric poses. Needs the shapes'
+   * symmetry ground truth.
    */
   double mirror = 0.0;
 };
