@@ -12,12 +12,13 @@ cd "$ROOT"
 BUILD_DIR="${SYMMATCH_BUILD_DIR:-$ROOT/build}"
 SANITIZE_DIR="${SYMMATCH_SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}"
 SANITIZE_ALL="${SYMMATCH_SANITIZE_ALL:-}"
+# Builds and test suites alike run one job per core (the suites are independent; the threaded
+# ones ask for their own counts).
+JOBS="$(nproc)"
 
 scripts/install_deps.sh
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
-cmake --build "$BUILD_DIR" -j"$(nproc)"
-# The suites run side by side (they are independent; the threaded ones ask for their own counts).
-JOBS="$(nproc)"
+cmake --build "$BUILD_DIR" -j"$JOBS"
 ctest --test-dir "$BUILD_DIR" -j"$JOBS" --output-on-failure --timeout 600
 [[ "$SANITIZE_ALL" == 0 ]] && exit 0
 
@@ -29,10 +30,10 @@ cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAG
 export LSAN_OPTIONS="suppressions=$ROOT/test/lsan.supp:fast_unwind_on_malloc=0"
 export UBSAN_OPTIONS="print_stacktrace=1"
 if [[ "$SANITIZE_ALL" == 1 ]]; then
-  cmake --build "$SANITIZE_DIR" -j"$(nproc)"
+  cmake --build "$SANITIZE_DIR" -j"$JOBS"
   exec ctest --test-dir "$SANITIZE_DIR" -j"$JOBS" --output-on-failure --timeout 1800
 fi
-cmake --build "$SANITIZE_DIR" -j"$(nproc)" --target sanitize_ci
+cmake --build "$SANITIZE_DIR" -j"$JOBS" --target sanitize_ci
 # The one short training of test_training_step takes 7 minutes under the sanitizers; the
 # whole-suite run above covers it.
 exec ctest --test-dir "$SANITIZE_DIR" -j"$JOBS" -L sanitize_ci -E ShortTrainingOnSyntheticFiguresLearnsTheMap \
