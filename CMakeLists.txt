@@ -84,8 +84,9 @@ install(TARGETS pcl_symmatch pcl_symmatch_kernels EXPORT pcl_symmatchTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${SYMMATCH_DEFAULT_MODEL} DESTINATION ${SYMMATCH_MODEL_DIR} RENAME default.model)
-# The unsupervised model beside it: better symmetry maps, slightly worse matching (models/README.md).
-install(FILES models/faust_r_unsup.model DESTINATION ${SYMMATCH_MODEL_DIR})
+# Beside it, the models for symmetry maps (models/README.md): unsup for raw maps, nn_nnsym for
+# maps refined with ZoomOut.
+install(FILES models/faust_r_unsup.model models/faust_r_nn_nnsym.model DESTINATION ${SYMMATCH_MODEL_DIR})
 set(SYMMATCH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_symmatch)
 install(EXPORT pcl_symmatchTargets NAMESPACE pcl_symmatch:: DESTINATION ${SYMMATCH_CMAKE_DIR})
 configure_package_config_file(cmake/pcl_symmatchConfig.cmake.in
