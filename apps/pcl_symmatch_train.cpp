@@ -277,7 +277,6 @@ main (int argc, char** argv)
   timer.tic ();
   std::vector<TrainingShape> training;
   std::vector<DatasetShape> held_out;
-  double rms_sum = 0.0;
   for (std::size_t i = 0; i < dataset.train.size (); ++i) {
     DatasetShape shape;
     if (!loadDatasetShape (dataset, dataset.train[i], shape, error)) {
@@ -293,13 +292,14 @@ main (int argc, char** argv)
       print_error ("%s: %s\n", shape.name.c_str (), error.c_str ());
       return 1;
     }
-    const Eigen::MatrixXf points = shape.vertices.getMatrixXfMap (3, 4, 0).transpose ();
-    rms_sum += std::sqrt ((points.rowwise () - points.colwise ().mean ()).squaredNorm () / double (points.rows ()));
     training.push_back (std::move (prepared));
   }
-  // The network sees every cloud at the training shapes' mean scale (input_normalization.h).
+  // The network sees every cloud at one scale whatever the data's unit, so that L_NN, a squared
+  // length, weighs the same against the unit-free regularisers and gamma means the same on any
+  // data: the scale of FAUST-R's training shapes (their mean RMS radius, a body about 1 tall),
+  // the data the paper set gamma on and the models in models/ were trained on.
   InputNormalization normalization;
-  normalization.target_rms = float (rms_sum / double (training.size ()));
+  normalization.target_rms = 0.3229708f;
   PointNetConfig config;
   config.embedding_size = k;
   Trainer trainer (options, config, normalization);

@@ -43,10 +43,11 @@ writePoses (const std::filesystem::path& root, const Cloud& sphere, const Triang
 
 /** \brief root/remeshed: ten ellipsoids as remeshed data, rows in corres/ for the vertices
  * with x > 0 only and their x mirrors as symmetry, so that matching and symmetry measure
- * from other vertices.
+ * from other vertices; coordinates times scale, as data in another unit.
  */
 inline std::filesystem::path
-writeRemeshed (const std::filesystem::path& root, const Cloud& sphere, const Triangles& triangles)
+writeRemeshed (const std::filesystem::path& root, const Cloud& sphere, const Triangles& triangles,
+               float scale = 1.0f)
 {
   const std::filesystem::path folder = root / "remeshed";
   std::string rows, symmetry;
@@ -69,7 +70,8 @@ writeRemeshed (const std::filesystem::path& root, const Cloud& sphere, const Tri
   std::filesystem::create_directories (folder / "corres");
   for (int s = 0; s < 10; ++s) {
     const std::string name = "r" + std::to_string (s);
-    writeEllipsoid (folder / "off" / (name + ".off"), sphere, triangles, 0.6f + 0.02f * float (s), 1.0f, 0.4f, 0.0f);
+    writeEllipsoid (folder / "off" / (name + ".off"), sphere, triangles, scale * (0.6f + 0.02f * float (s)), scale,
+                    scale * 0.4f, 0.0f);
     std::ofstream (folder / "corres" / (name + ".vts")) << rows;
     std::ofstream (folder / "corres" / (name + ".sym.vts")) << symmetry;
   }

@@ -96,6 +96,44 @@ TEST_F (TrainAppTest, TrainsAndWritesModelLogPlotsAndCheckpoint)
   EXPECT_NE (result.output.find ("best validation error"), std::string::npos) << result.output;
 }
 
+/** \brief The loss, L_NN and regulariser columns of a log's rows. */
+std::vector<double>
+logLosses (const std::string& path)
+{
+  std::vector<double> values;
+  std::stringstream lines (test::readFile (path));
+  std::string line;
+  std::getline (lines, line);  // header
+  while (std::getline (lines, line)) {
+    std::stringstream fields (line);
+    std::string field;
+    std::getline (fields, field, ',');  // iteration
+    for (int c = 0; c < 3 && std::getline (fields, field, ','); ++c)
+      values.push_back (std::stod (field));
+  }
+  return values;
+}
+
+TEST_F (TrainAppTest, TheDataUnitChangesNeitherTheLossesNorTheModelScale)
+{
+  // The same shapes in millimetres: L_NN must not grow a millionfold against the commutativity
+  // term, or gamma would mean something else for every unit.
+  const std::string millimetres = test::writeRemeshed (root_ / "mm", sphere_, triangles_, 1000.0f).string ();
+  const std::string common = kSmall + " -iterations 4 -validate_every 2 -threads 1 ";
+  ASSERT_EQ (run ("-folder " + folder_ + common + path ("m.model")).status, 0);
+  const test::RunResult result = run ("-folder " + millimetres + common + path ("mm.model"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  const std::vector<double> metres = logLosses (path ("m.csv")), scaled = logLosses (path ("mm.csv"));
+  ASSERT_EQ (metres.size (), 6u);
+  ASSERT_EQ (scaled.size (), metres.size ());
+  for (std::size_t i = 0; i < metres.size (); ++i)
+    EXPECT_NEAR (scaled[i], metres[i], 1e-3 * std::abs (metres[i])) << i;
+  std::string error;
+  const auto a = pcl::symmatch::loadModel (path ("m.model"), error), b = pcl::symmatch::loadModel (path ("mm.model"), error);
+  ASSERT_TRUE (a && b) << error;
+  EXPECT_EQ (a->getNormalization ().target_rms, b->getNormalization ().target_rms);
+}
+
 TEST_F (TrainAppTest, ResumedRunWritesTheModelOfTheUninterruptedRun)
 {
   const std::string common = "-folder " + folder_ + kSmall + " -validate_every 2 -checkpoint_every 2 ";
