@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 using namespace pcl::console;
@@ -378,8 +379,8 @@ main (int argc, char** argv)
   };
 
   const std::uint64_t first = trainer.getIteration ();
-  program::ProgressBar progress (std::size_t (std::uint64_t (iterations) - std::min<std::uint64_t> (first, iterations)),
-                                 "iterations");
+  program::ProgressBar progress (std::size_t (iterations), "iterations", std::size_t (first),
+                                 minutes > 0 ? 60.0 * minutes - seconds_before : std::numeric_limits<double>::infinity ());
   LossValues sum;
   int summed = 0;
   double step_seconds = 0.0;  // in this process, steps alone
@@ -416,7 +417,7 @@ main (int argc, char** argv)
     char status[96];
     std::snprintf (status, sizeof status, "loss %.4f, best validation %.4f", values.total, trainer.getBestError ());
     if (processes.isMain ())
-      progress.update (std::size_t (it - first), status);
+      progress.update (std::size_t (it), status);
   }
   if (!writeBest ())
     return 1;

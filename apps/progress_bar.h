@@ -1,8 +1,11 @@
 #pragma once
 // A progress bar on stderr for the long-running programs.
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include <unistd.h>
@@ -14,16 +17,21 @@ namespace program {
 /** \brief Redraws "[#####     ] 12/380 what, 3.2/s, ETA 1m54s" in place on a terminal;
  * elsewhere (a log file) it prints a line at every tenth of the way and at least once a
  * minute, so logs stay short and a long run still shows it is alive.
+ *
+ * A job resumed at first of total counts on from first, with the rate measured on this
+ * process's share; a job with a time limit shows the earlier of the two ends, marked.
  */
 class ProgressBar
 {
 public:
-  ProgressBar (std::size_t total, std::string what)
-  : total_ (total), what_ (std::move (what)), start_ (std::chrono::steady_clock::now ()),
-    terminal_ (::isatty (STDERR_FILENO) != 0)
+  ProgressBar (std::size_t total, std::string what, std::size_t first = 0,
+               double seconds_left = std::numeric_limits<double>::infinity ())
+  : total_ (total), what_ (std::move (what)), first_ (std::min (first, total)), seconds_left_ (seconds_left),
+    start_ (std::chrono::steady_clock::now ()), terminal_ (::isatty (STDERR_FILENO) != 0)
   {}
 
-  /** \brief Records that done of total are finished (call from one thread). */
+  /** \brief Records that done of total are finished, done counted from 0 also in a resumed
+   * job (call from one thread). */
   void
   update (std::size_t done, const std::string& status = "")
   {
@@ -35,11 +43,14 @@ public:
     last_print_ = elapsed;
     constexpr int width = 30;
     const int filled = total_ ? int (width * done / total_) : width;
-    const double rate = elapsed > 0.0 ? double (done) / elapsed : 0.0;
-    const double remaining = rate > 0.0 ? double (total_ - done) / rate : 0.0;
-    std::fprintf (stderr, "%s[%s%s] %zu/%zu %s, %.2f/s, ETA %s%s%s", terminal_ ? "\r" : "",
+    const double rate = elapsed > 0.0 ? double (done - first_) / elapsed : 0.0;
+    const double to_finish = rate > 0.0 ? double (total_ - done) / rate : 0.0;
+    const double to_limit = std::max (0.0, seconds_left_ - elapsed);
+    const bool limited = done != total_ && (to_limit < to_finish || rate == 0.0) && std::isfinite (seconds_left_);
+    std::fprintf (stderr, "%s[%s%s] %zu/%zu %s, %.2f/s, ETA %s%s%s%s", terminal_ ? "\r" : "",
                   std::string (filled, '#').c_str (), std::string (width - filled, ' ').c_str (), done, total_,
-                  what_.c_str (), rate, duration (remaining).c_str (), status.empty () ? "" : ", ", status.c_str ());
+                  what_.c_str (), rate, duration (limited ? to_limit : to_finish).c_str (),
+                  limited ? " (time limit)" : "", status.empty () ? "" : ", ", status.c_str ());
     std::fprintf (stderr, terminal_ && done != total_ ? "\033[K" : "\n");
     std::fflush (stderr);
   }
@@ -62,6 +73,8 @@ public:
 private:
   std::size_t total_;
   std::string what_;
+  std::size_t first_;
+  double seconds_left_;
   std::chrono::steady_clock::time_point start_;
   bool terminal_;
   std::size_t last_tenth_ = std::size_t (-1);

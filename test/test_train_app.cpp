@@ -146,6 +146,20 @@ TEST_F (TrainAppTest, ResumedRunWritesTheModelOfTheUninterruptedRun)
   EXPECT_EQ (logWithoutTimes (path ("part.csv")), logWithoutTimes (path ("whole.csv")));
 }
 
+TEST_F (TrainAppTest, ProgressCountsTheWholeRunAndKnowsTheTimeLimit)
+{
+  const std::string common = "-folder " + folder_ + kSmall + " -validate_every 2 -checkpoint_every 2 ";
+  ASSERT_EQ (run (common + "-iterations 4 " + path ("p.model")).status, 0);
+  const test::RunResult resumed = run (common + "-iterations 8 -resume " + path ("p.model"));
+  ASSERT_EQ (resumed.status, 0) << resumed.errors;
+  EXPECT_NE (resumed.errors.find ("] 8/8 iterations"), std::string::npos) << resumed.errors;
+  // A run the clock will stop long before its iterations end says so in its ETA.
+  const test::RunResult limited = run (common + "-iterations 100000 -minutes 0.02 " + path ("l.model"));
+  ASSERT_EQ (limited.status, 0) << limited.errors;
+  EXPECT_NE (limited.errors.find ("/100000 iterations"), std::string::npos) << limited.errors;
+  EXPECT_NE (limited.errors.find (" (time limit)"), std::string::npos) << limited.errors;
+}
+
 TEST_F (TrainAppTest, SigtermWritesACheckpointThatResumes)
 {
   const std::string common = "-folder " + folder_ + kSmall + " -checkpoint_every 1000 -validate_every 1000 ";
