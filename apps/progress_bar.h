@@ -44,12 +44,12 @@ public:
     constexpr int width = 30;
     const int filled = total_ ? int (width * done / total_) : width;
     const double rate = elapsed > 0.0 ? double (done - first_) / elapsed : 0.0;
-    const double to_finish = rate > 0.0 ? double (total_ - done) / rate : 0.0;
+    const double to_finish = rate > 0.0 ? double (total_ - done) / rate : std::numeric_limits<double>::infinity ();
     const double to_limit = std::max (0.0, seconds_left_ - elapsed);
-    const bool limited = done != total_ && (to_limit < to_finish || rate == 0.0) && std::isfinite (seconds_left_);
+    const bool limited = done != total_ && to_limit < to_finish;
     std::fprintf (stderr, "%s[%s%s] %zu/%zu %s, %.2f/s, ETA %s%s%s%s", terminal_ ? "\r" : "",
                   std::string (filled, '#').c_str (), std::string (width - filled, ' ').c_str (), done, total_,
-                  what_.c_str (), rate, duration (limited ? to_limit : to_finish).c_str (),
+                  what_.c_str (), rate, duration (limited ? to_limit : std::isfinite (to_finish) ? to_finish : 0.0).c_str (),
                   limited ? " (time limit)" : "", status.empty () ? "" : ", ", status.c_str ());
     std::fprintf (stderr, terminal_ && done != total_ ? "\033[K" : "\n");
     std::fflush (stderr);
