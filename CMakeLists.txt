@@ -65,6 +65,13 @@ target_include_directories(pcl_symmatch PUBLIC
 target_link_libraries(pcl_symmatch PUBLIC pcl_symmatch_kernels ${PCL_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_include_directories(pcl_symmatch SYSTEM PRIVATE ${SPECTRA_INCLUDE_DIR})
 target_compile_options(pcl_symmatch PRIVATE -Wall -Wextra)
+# Eigen's layout of baseline x86-64 and Debian's PCL, for the library and every program that
+# links it, whatever their -march (include/pcl/symmatch/eigen_abi.h). A sanitized build keeps
+# Eigen's own allocator, which does not trust the sanitizer's malloc, on both sides.
+target_compile_definitions(pcl_symmatch PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+if(NOT SYMMATCH_SANITIZE AND NOT SYMMATCH_FUZZ)
+  target_compile_definitions(pcl_symmatch PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 # The model the apps use by default (models/README.md says which data trained it).
 set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup.model)
 set(SYMMATCH_MODEL_DIR ${CMAKE_INSTALL_DATADIR}/pcl_symmatch/models)

@@ -21,10 +21,11 @@ foreach(source ${SYMMATCH_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600 LABELS "${labels}")
 endforeach()
 
-# Downstream test: install the package and build a consumer with find_package(pcl_symmatch).
-set(consumer_flags "")
+# Downstream test: install the package and build a consumer with find_package(pcl_symmatch),
+# for the build machine's CPU: the package must keep Eigen's layout the library's even then.
+set(consumer_flags "-march=native")
 if(SYMMATCH_SANITIZE)
-  set(consumer_flags "-fsanitize=address,undefined")
+  string(APPEND consumer_flags " -fsanitize=address,undefined")
 endif()
 add_test(NAME downstream_find_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream_test.sh
@@ -32,6 +33,17 @@ add_test(NAME downstream_find_package
 # ctest doesn't build: report "Not Run" instead of an install error when the library is missing.
 set_tests_properties(downstream_find_package PROPERTIES
   REQUIRED_FILES $<TARGET_FILE:pcl_symmatch> TIMEOUT 600)
+
+# Every public header that brings in Eigen refuses a compile whose Eigen layout differs from
+# the library's (include/pcl/symmatch/eigen_abi.h). gemm.h is the kernels library's own
+# interface, compiled for the build machine's CPU by design: raw pointers only.
+file(GLOB SYMMATCH_PUBLIC_HEADERS RELATIVE ${CMAKE_SOURCE_DIR}/include CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/include/pcl/symmatch/*.h)
+list(REMOVE_ITEM SYMMATCH_PUBLIC_HEADERS pcl/symmatch/gemm.h)
+add_test(NAME eigen_abi_guard
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eigen_abi_guard.sh ${CMAKE_CXX_COMPILER}
+          "${CMAKE_SOURCE_DIR}/include;${PCL_INCLUDE_DIRS};${EIGEN3_INCLUDE_DIRS}" ${SYMMATCH_PUBLIC_HEADERS})
+set_tests_properties(eigen_abi_guard PROPERTIES TIMEOUT 600)
 
 # Command-line programs: bad input gives one line of error and a non-zero exit.
 function(symmatch_expect_failure name expected)

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pcl/symmatch/eigen_abi.h>
 #include <pcl/symmatch/random.h>
 
 #include <pcl/point_cloud.h>

@@ -1,9 +1,10 @@
 #pragma once
 
+#include <pcl/symmatch/eigen_abi.h>
+
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 #include <string>

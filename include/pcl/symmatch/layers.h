@@ -1,6 +1,6 @@
 #pragma once
 
-#include <Eigen/Core>
+#include <pcl/symmatch/eigen_abi.h>
 
 #include <functional>
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <pcl/symmatch/eigen_abi.h>
+
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <pcl/symmatch/eigen_abi.h>
+
 #include <pcl/common/point_tests.h>
 #include <pcl/point_representation.h>
 #include <pcl/point_types.h>

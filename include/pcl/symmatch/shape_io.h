@@ -1,9 +1,9 @@
 #pragma once
 
+#include <pcl/symmatch/eigen_abi.h>
+
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-
-#include <Eigen/Core>
 
 #include <string>
 #include <vector>
