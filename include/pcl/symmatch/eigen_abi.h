@@ -12,8 +12,8 @@
  * program crashes in the first call that frees a matrix the other side allocated. Defining
  * EIGEN_MAX_ALIGN_BYTES=16 and EIGEN_MALLOC_ALREADY_ALIGNED=1 keeps such a program's own code
  * vectorised and its layout the library's; the CMake target pcl_symmatch::pcl_symmatch defines
- * both. Every public header that exposes Eigen or PCL types includes this one, so that a
- * mismatch is a compile error rather than that crash.
+ * both. Every public header that exposes Eigen or PCL types includes this one, directly or
+ * through another of ours, so that a mismatch is a compile error rather than that crash.
  *
  * Under AddressSanitizer Eigen allocates with its own offset whatever the alignment (it does
  * not trust the sanitizer's malloc), as the sanitized library does; there only the layout is
