@@ -43,7 +43,9 @@ list(REMOVE_ITEM SYMMATCH_PUBLIC_HEADERS pcl/symmatch/gemm.h)
 add_test(NAME eigen_abi_guard
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eigen_abi_guard.sh ${CMAKE_CXX_COMPILER}
           "${CMAKE_SOURCE_DIR}/include;${PCL_INCLUDE_DIRS};${EIGEN3_INCLUDE_DIRS}" ${SYMMATCH_PUBLIC_HEADERS})
-set_tests_properties(eigen_abi_guard PROPERTIES TIMEOUT 600)
+# The longest test, one compiler at a time: a high cost starts it first, beside the others,
+# instead of last and alone.
+set_tests_properties(eigen_abi_guard PROPERTIES TIMEOUT 600 COST 1000)
 
 # Command-line programs: bad input gives one line of error and a non-zero exit.
 function(symmatch_expect_failure name expected)
