@@ -72,13 +72,20 @@ target_compile_definitions(pcl_symmatch PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
 if(NOT SYMMATCH_SANITIZE AND NOT SYMMATCH_FUZZ)
   target_compile_definitions(pcl_symmatch PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
-# The model the apps use by default (models/README.md says which data trained it).
+# The models the apps use by default, one for matching and one for symmetry maps
+# (models/README.md says which data trained them).
 set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup.model)
+set(SYMMATCH_SYMMETRY_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup_mirror.model)
 set(SYMMATCH_MODEL_DIR ${CMAKE_INSTALL_DATADIR}/pcl_symmatch/models)
 file(RELATIVE_PATH SYMMATCH_MODEL_FROM_LIBDIR ${CMAKE_INSTALL_FULL_LIBDIR}
   ${CMAKE_INSTALL_FULL_DATADIR}/pcl_symmatch/models/default.model)
-set_source_files_properties(src/default_model.cpp PROPERTIES COMPILE_DEFINITIONS
-  "SYMMATCH_MODEL_FROM_LIBDIR=\"${SYMMATCH_MODEL_FROM_LIBDIR}\";SYMMATCH_SOURCE_MODEL=\"${SYMMATCH_DEFAULT_MODEL}\"")
+file(RELATIVE_PATH SYMMATCH_SYMMETRY_MODEL_FROM_LIBDIR ${CMAKE_INSTALL_FULL_LIBDIR}
+  ${CMAKE_INSTALL_FULL_DATADIR}/pcl_symmatch/models/symmetry.model)
+set_property(SOURCE src/default_model.cpp PROPERTY COMPILE_DEFINITIONS
+  SYMMATCH_MODEL_FROM_LIBDIR=\"${SYMMATCH_MODEL_FROM_LIBDIR}\"
+  SYMMATCH_SOURCE_MODEL=\"${SYMMATCH_DEFAULT_MODEL}\"
+  SYMMATCH_SYMMETRY_MODEL_FROM_LIBDIR=\"${SYMMATCH_SYMMETRY_MODEL_FROM_LIBDIR}\"
+  SYMMATCH_SOURCE_SYMMETRY_MODEL=\"${SYMMATCH_SYMMETRY_MODEL}\")
 target_compile_features(pcl_symmatch PUBLIC cxx_std_17)
 # $ORIGIN: the installed library finds its kernels library beside it, wherever the prefix is.
 set_target_properties(pcl_symmatch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
@@ -91,9 +98,9 @@ install(TARGETS pcl_symmatch pcl_symmatch_kernels EXPORT pcl_symmatchTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${SYMMATCH_DEFAULT_MODEL} DESTINATION ${SYMMATCH_MODEL_DIR} RENAME default.model)
-# Beside it, the models for symmetry maps (models/README.md): unsup for raw maps, nn_nnsym for
-# maps refined with ZoomOut.
-install(FILES models/faust_r_unsup.model models/faust_r_nn_nnsym.model DESTINATION ${SYMMATCH_MODEL_DIR})
+install(FILES ${SYMMATCH_SYMMETRY_MODEL} DESTINATION ${SYMMATCH_MODEL_DIR} RENAME symmetry.model)
+# Beside them, the model trained without symmetry ground truth (table 1's unsup).
+install(FILES models/faust_r_unsup.model DESTINATION ${SYMMATCH_MODEL_DIR})
 set(SYMMATCH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_symmatch)
 install(EXPORT pcl_symmatchTargets NAMESPACE pcl_symmatch:: DESTINATION ${SYMMATCH_CMAKE_DIR})
 configure_package_config_file(cmake/pcl_symmatchConfig.cmake.in

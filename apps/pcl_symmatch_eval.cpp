@@ -43,7 +43,8 @@ printUsage (const char* program)
               "  -folder DIR          instead of -data/-dataset: your own data in the same form\n"
               "  -task T              match (default) or symmetry\n"
               "  -method LIST         comma-separated: learned (default), fpfh, shot, trivial\n"
-              "  -model FILE          model of the learned method (default: %s)\n"
+              "  -model FILE          model of the learned method (default: %s;\n"
+              "                       with -task symmetry, %s)\n"
               "  -normal_radius F     normal estimation radius for fpfh and shot, as a fraction of\n"
               "                       sqrt (surface area) (default 0.03)\n"
               "  -fpfh_radius F       FPFH radius, same unit (default 0.2)\n"
@@ -62,7 +63,8 @@ printUsage (const char* program)
               "  -h                   this help\n"
               "Errors are geodesic distances on the target divided by sqrt (its area); the table gives\n"
               "them x100 and x1000 (the unit of the paper's tables).\n",
-              program, program::defaultModelText ().c_str (), program::zoomout_usage);
+              program, program::defaultModelText (getDefaultModelPath ()).c_str (),
+              program::defaultModelText (getDefaultSymmetryModelPath ()).c_str (), program::zoomout_usage);
 }
 
 /** \brief One test shape as the methods see it (input, possibly noisy) and as the
@@ -156,11 +158,13 @@ main (int argc, char** argv)
     return status;
 
   std::string task = "match", split = "test", method_list = "learned", basis_kind = "mesh";
-  std::string model_path = getDefaultModelPath (), cache_dir, csv_path, curve_path, svg_path;
+  std::string model_path, cache_dir, csv_path, curve_path, svg_path;
   parse_argument (argc, argv, "-task", task);
   parse_argument (argc, argv, "-split", split);
   parse_argument (argc, argv, "-method", method_list);
   parse_argument (argc, argv, "-model", model_path);
+  if (find_argument (argc, argv, "-model") < 0)
+    model_path = task == "symmetry" ? getDefaultSymmetryModelPath () : getDefaultModelPath ();
   parse_argument (argc, argv, "-zoomout_basis", basis_kind);
   parse_argument (argc, argv, "-cache", cache_dir);
   parse_argument (argc, argv, "-csv", csv_path);

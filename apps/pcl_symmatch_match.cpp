@@ -25,7 +25,7 @@ printUsage (const char* program)
               "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
-              program, program::defaultModelText ().c_str (), program::zoomout_usage);
+              program, program::defaultModelText (getDefaultModelPath ()).c_str (), program::zoomout_usage);
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ printUsage (const char* program)
               "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
-              program, program::defaultModelText ().c_str (), program::zoomout_usage);
+              program, program::defaultModelText (getDefaultSymmetryModelPath ()).c_str (), program::zoomout_usage);
 }
 
 }  // namespace
@@ -36,7 +36,7 @@ main (int argc, char** argv)
       {"-zoomout"}, 1, "one shape", printUsage, files);
   if (status >= 0)
     return status;
-  std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path, axis_name = "x";
+  std::string model_path = getDefaultSymmetryModelPath (), map_path, colored_path, truth_path, axis_name = "x";
   parse_argument (argc, argv, "-model", model_path);
   parse_argument (argc, argv, "-map", map_path);
   parse_argument (argc, argv, "-colored", colored_path);

@@ -294,11 +294,12 @@ physicalMemoryGb ()
   return double (::sysconf (_SC_PHYS_PAGES)) * double (::sysconf (_SC_PAGE_SIZE)) / (1024.0 * 1024.0 * 1024.0);
 }
 
-/** \brief The default model's path for a usage text. */
+/** \brief A default model's path (getDefaultModelPath () or getDefaultSymmetryModelPath ())
+ * for a usage text.
+ */
 inline std::string
-defaultModelText ()
+defaultModelText (const std::string& path)
 {
-  const std::string path = getDefaultModelPath ();
   return path.empty () ? "none installed" : path;
 }
 

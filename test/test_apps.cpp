@@ -102,6 +102,19 @@ TEST_F (AppsTest, SymmetryWritesMapAndPicture)
   EXPECT_EQ (run (SYMMETRY_APP, "-truth " + path ("a.sym") + " " + path ("a.ply")).status, 0);
 }
 
+TEST_F (AppsTest, SymmetryAndMatchDefaultToTheirOwnModels)
+{
+  const std::string match_model = getDefaultModelPath (), symmetry_model = getDefaultSymmetryModelPath ();
+  ASSERT_FALSE (symmetry_model.empty ());
+  ASSERT_NE (symmetry_model, match_model);
+  test::RunResult result = run (SYMMETRY_APP, path ("a.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("model " + symmetry_model + ":"), std::string::npos) << result.output;
+  result = run (MATCH_APP, path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("model " + match_model + ":"), std::string::npos) << result.output;
+}
+
 TEST_F (AppsTest, ZoomOutRefinesMatchAndSymmetry)
 {
   pcl::PointCloud<pcl::PointXYZ> a, b;

@@ -1,5 +1,7 @@
 // pcl_symmatch_eval, run as a user runs it, on small datasets written by the tests (and on
 // the real benchmark when ../shared/data is present).
+#include <pcl/symmatch/default_model.h>
+
 #include "program_runner.h"
 #include "temporary_directory.h"
 #include "test_datasets.h"
@@ -115,6 +117,19 @@ TEST_F (EvalAppTest, SymmetryAndZoomOutOnRemeshedData)
   const test::RunResult again = run ("-task symmetry" + cache);
   ASSERT_EQ (again.status, 0) << again.errors;
   EXPECT_NE (again.output.find ("(2 read from the cache)"), std::string::npos) << again.output;
+}
+
+TEST_F (EvalAppTest, EachTaskDefaultsToItsOwnModel)
+{
+  const std::string folder = " -method learned -folder " + writeRemeshed ().string ();
+  test::RunResult result = run ("-task symmetry" + folder);
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("model " + pcl::symmatch::getDefaultSymmetryModelPath () + ":"), std::string::npos)
+      << result.output;
+  result = run ("-task match" + folder);
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("model " + pcl::symmatch::getDefaultModelPath () + ":"), std::string::npos)
+      << result.output;
 }
 
 TEST_F (EvalAppTest, BadInputGetsOneLineAndFailure)

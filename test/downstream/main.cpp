@@ -1,8 +1,26 @@
-// Downstream smoke test: embed a generated helix with the installed library.
+// Downstream smoke test: embed a generated helix with the installed library, and find the
+// installed models.
+#include <pcl/symmatch/default_model.h>
 #include <pcl/symmatch/embedding_model.h>
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+
+namespace {
+
+/** \brief True when path is the installed model called name (not the source tree's). */
+bool
+isInstalledModel (const std::string& path, const std::string& name)
+{
+  const std::string suffix = "/share/pcl_symmatch/models/" + name;
+  if (path.size () >= suffix.size () && path.compare (path.size () - suffix.size (), suffix.size (), suffix) == 0)
+    return true;
+  std::fprintf (stderr, "model path '%s' is not the installed %s\n", path.c_str (), name.c_str ());
+  return false;
+}
+
+}  // namespace
 
 int
 main ()
@@ -32,6 +50,10 @@ main ()
       return 1;
     }
   }
-  std::printf ("consumer: %d x %d embedding, all rows unit length\n", n, model.getEmbeddingSize ());
+  if (!isInstalledModel (pcl::symmatch::getDefaultModelPath (), "default.model") ||
+      !isInstalledModel (pcl::symmatch::getDefaultSymmetryModelPath (), "symmetry.model"))
+    return 1;
+  std::printf ("consumer: %d x %d embedding, all rows unit length; both installed models found\n", n,
+               model.getEmbeddingSize ());
   return 0;
 }

@@ -12,5 +12,13 @@ namespace symmatch {
 std::string
 getDefaultModelPath ();
 
+/** \brief The model the symmetry program (and pcl_symmatch_eval -task symmetry) uses when
+  * none is given, found as getDefaultModelPath () finds its own. It was trained with mirror
+  * images and finds left/right symmetry far better than the default model, which matches two
+  * shapes slightly better (models/README.md). Empty when it is not there.
+  */
+std::string
+getDefaultSymmetryModelPath ();
+
 }  // namespace symmatch
 }  // namespace pcl

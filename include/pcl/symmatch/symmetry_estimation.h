@@ -11,7 +11,8 @@ namespace symmatch {
  * along an axis through its centroid (x by default, the axis the models are trained with),
  * both are embedded, and each point is matched to its nearest neighbour among the reflected
  * cloud's descriptors. The reflection keeps the point order, so the match is an index of the
- * cloud itself: the index of the point symmetric to it.
+ * cloud itself: the index of the point symmetric to it. The installed model for this task is
+ * getDefaultSymmetryModelPath () (pcl/symmatch/default_model.h), trained with mirror images.
  */
 template <typename PointT, typename DescriptorT = pcl::SymmatchSignature20>
 class SymmetryEstimation
