@@ -77,10 +77,16 @@ endif()
 set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup.model)
 set(SYMMATCH_SYMMETRY_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup_mirror.model)
 set(SYMMATCH_MODEL_DIR ${CMAKE_INSTALL_DATADIR}/pcl_symmatch/models)
-file(RELATIVE_PATH SYMMATCH_MODEL_FROM_LIBDIR ${CMAKE_INSTALL_FULL_LIBDIR}
-  ${CMAKE_INSTALL_FULL_DATADIR}/pcl_symmatch/models/default.model)
-file(RELATIVE_PATH SYMMATCH_SYMMETRY_MODEL_FROM_LIBDIR ${CMAKE_INSTALL_FULL_LIBDIR}
-  ${CMAKE_INSTALL_FULL_DATADIR}/pcl_symmatch/models/symmetry.model)
+# Installs source as the model called name and sets from_libdir_var to its path relative to
+# the installed library, which is how the library finds it.
+function(symmatch_install_model source name from_libdir_var)
+  install(FILES ${source} DESTINATION ${SYMMATCH_MODEL_DIR} RENAME ${name})
+  file(RELATIVE_PATH from_libdir ${CMAKE_INSTALL_FULL_LIBDIR}
+    ${CMAKE_INSTALL_FULL_DATADIR}/pcl_symmatch/models/${name})
+  set(${from_libdir_var} ${from_libdir} PARENT_SCOPE)
+endfunction()
+symmatch_install_model(${SYMMATCH_DEFAULT_MODEL} default.model SYMMATCH_MODEL_FROM_LIBDIR)
+symmatch_install_model(${SYMMATCH_SYMMETRY_MODEL} symmetry.model SYMMATCH_SYMMETRY_MODEL_FROM_LIBDIR)
 set_property(SOURCE src/default_model.cpp PROPERTY COMPILE_DEFINITIONS
   SYMMATCH_MODEL_FROM_LIBDIR=\"${SYMMATCH_MODEL_FROM_LIBDIR}\"
   SYMMATCH_SOURCE_MODEL=\"${SYMMATCH_DEFAULT_MODEL}\"
@@ -97,9 +103,7 @@ install(TARGETS pcl_symmatch pcl_symmatch_kernels EXPORT pcl_symmatchTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${SYMMATCH_DEFAULT_MODEL} DESTINATION ${SYMMATCH_MODEL_DIR} RENAME default.model)
-install(FILES ${SYMMATCH_SYMMETRY_MODEL} DESTINATION ${SYMMATCH_MODEL_DIR} RENAME symmetry.model)
-# Beside them, the model trained without symmetry ground truth (table 1's unsup).
+# Beside the two defaults, the model trained without symmetry ground truth (table 1's unsup).
 install(FILES models/faust_r_unsup.model DESTINATION ${SYMMATCH_MODEL_DIR})
 set(SYMMATCH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_symmatch)
 install(EXPORT pcl_symmatchTargets NAMESPACE pcl_symmatch:: DESTINATION ${SYMMATCH_CMAKE_DIR})

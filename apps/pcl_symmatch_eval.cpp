@@ -158,13 +158,12 @@ main (int argc, char** argv)
     return status;
 
   std::string task = "match", split = "test", method_list = "learned", basis_kind = "mesh";
-  std::string model_path, cache_dir, csv_path, curve_path, svg_path;
+  std::string cache_dir, csv_path, curve_path, svg_path;
   parse_argument (argc, argv, "-task", task);
+  std::string model_path = task == "symmetry" ? getDefaultSymmetryModelPath () : getDefaultModelPath ();
   parse_argument (argc, argv, "-split", split);
   parse_argument (argc, argv, "-method", method_list);
   parse_argument (argc, argv, "-model", model_path);
-  if (find_argument (argc, argv, "-model") < 0)
-    model_path = task == "symmetry" ? getDefaultSymmetryModelPath () : getDefaultModelPath ();
   parse_argument (argc, argv, "-zoomout_basis", basis_kind);
   parse_argument (argc, argv, "-cache", cache_dir);
   parse_argument (argc, argv, "-csv", csv_path);
