@@ -103,8 +103,9 @@ install(TARGETS pcl_symmatch pcl_symmatch_kernels EXPORT pcl_symmatchTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-# Beside the two defaults, the model trained without symmetry ground truth (table 1's unsup).
-install(FILES models/faust_r_unsup.model DESTINATION ${SYMMATCH_MODEL_DIR})
+# Beside the two defaults, the model trained without symmetry ground truth (table 1's unsup)
+# and the one trained on turned bodies (SCAPE-A).
+install(FILES models/faust_r_unsup.model models/scape_a_nn_rot.model DESTINATION ${SYMMATCH_MODEL_DIR})
 set(SYMMATCH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_symmatch)
 install(EXPORT pcl_symmatchTargets NAMESPACE pcl_symmatch:: DESTINATION ${SYMMATCH_CMAKE_DIR})
 configure_package_config_file(cmake/pcl_symmatchConfig.cmake.in
