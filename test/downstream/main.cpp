@@ -1,7 +1,8 @@
-// Downstream smoke test: embed a generated helix with the installed library, and find the
-// installed models.
+// Downstream smoke test: embed a generated helix with the installed library, find the
+// installed default models, and load every model the package installs beside them.
 #include <pcl/symmatch/default_model.h>
 #include <pcl/symmatch/embedding_model.h>
+#include <pcl/symmatch/model_file.h>
 
 #include <cmath>
 #include <cstdio>
@@ -50,10 +51,19 @@ main ()
       return 1;
     }
   }
-  if (!isInstalledModel (pcl::symmatch::getDefaultModelPath (), "default.model") ||
+  const std::string default_path = pcl::symmatch::getDefaultModelPath ();
+  if (!isInstalledModel (default_path, "default.model") ||
       !isInstalledModel (pcl::symmatch::getDefaultSymmetryModelPath (), "symmetry.model"))
     return 1;
-  std::printf ("consumer: %d x %d embedding, all rows unit length; both installed models found\n", n,
+  const std::string model_dir = default_path.substr (0, default_path.rfind ('/') + 1);
+  for (const char* name : {"default.model", "symmetry.model", "faust_r_unsup.model", "scape_a_nn_rot.model"}) {
+    std::string error;
+    if (!pcl::symmatch::loadModel (model_dir + name, error)) {
+      std::fprintf (stderr, "installed model does not load: %s\n", error.c_str ());
+      return 1;
+    }
+  }
+  std::printf ("consumer: %d x %d embedding, all rows unit length; all four installed models load\n", n,
                model.getEmbeddingSize ());
   return 0;
 }
