@@ -1,19 +1,28 @@
-// Speed of the numeric core: inference, the supervised and unsupervised training steps, and
-// the large float matrix product they are measured against, all in one process.
+// Speed of the numeric core: inference, the supervised and unsupervised training steps, the
+// drawing of a training batch, and the large float matrix product they are measured against,
+// all in one process.
 //
 //   build/bench/bench_core --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
-// Each benchmark reports GFLOP/s (counted matrix-product flops per second) and vs_gemm, its
-// rate as a fraction of the 2000^3 float product's rate measured at start-up.
+// The steps train on batches drawn from a synthetic figure as the training app draws them from
+// a dataset, so that a training run's iteration takes BM_DrawBatch plus its objective's step.
+// Each benchmark but BM_DrawBatch reports GFLOP/s (counted matrix-product flops per second)
+// and vs_gemm, its rate as a fraction of the 2000^3 float product's rate measured at start-up.
 #include <pcl/symmatch/embedding_model.h>
 #include <pcl/symmatch/gemm.h>
+#include <pcl/symmatch/synthetic_figure.h>
+#include <pcl/symmatch/training_pair_sampler.h>
+#include <pcl/symmatch/training_shape.h>
 #include <pcl/symmatch/training_step.h>
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <numeric>
+#include <string>
 
 using namespace pcl::symmatch;
 
@@ -96,23 +105,62 @@ BM_Inference (benchmark::State& state)
   setRates (state, model.getNetwork ().forwardFlops (std::size_t (points), 1));
 }
 
+/** \brief Training shapes as the training app prepares them: a synthetic figure of 5000
+ * points in random poses, with its mirror symmetry, which scatters the rows and columns that
+ * the commutativity loss gathers as a body's symmetry does.
+ */
+std::vector<TrainingShape>
+figureShapes (int count)
+{
+  const SyntheticFigure figure (FigureProportions (), 5000, 3);
+  std::vector<TrainingShape> shapes (count);
+  for (int s = 0; s < count; ++s) {
+    DatasetShape shape;
+    shape.name = "pose" + std::to_string (s);
+    const Eigen::MatrixXf points = figure.computePoints (FigurePose::randomPose (std::uint64_t (s + 1), 0.6f));
+    for (Eigen::Index i = 0; i < points.rows (); ++i)
+      shape.vertices.push_back (pcl::PointXYZ (points (i, 0), points (i, 1), points (i, 2)));
+    shape.rows.resize (shape.vertices.size ());
+    std::iota (shape.rows.begin (), shape.rows.end (), 0);
+    shape.symmetry_rows = figure.getSymmetry ();
+    std::string error;
+    if (!makeTrainingShape (shape, shapes[s], error)) {
+      std::fprintf (stderr, "%s\n", error.c_str ());
+      std::exit (1);
+    }
+  }
+  return shapes;
+}
+
+/** \brief A batch of pairs of n points drawn from shapes, as a training step draws them. */
 std::vector<TrainingPair<float>>
-randomBatch (int pairs, int n, Random& random)
+drawBatch (const std::vector<TrainingShape>& shapes, int pairs, int n, Random& random)
 {
   std::vector<TrainingPair<float>> batch (pairs);
   for (auto& pair : batch) {
-    pair.x = randomCloud (n, random);
-    pair.y = randomCloud (n, random);
-    pair.map_xy.resize (n);
-    for (int i = 0; i < n; ++i)
-      pair.map_xy[i] = int (random.uniformIndex (n));
-    // An involution pairing point i with point n - 1 - i.
-    pair.sym_x.resize (n);
-    for (int i = 0; i < n; ++i)
-      pair.sym_x[i] = n - 1 - i;
-    pair.sym_y = pair.sym_x;
+    const std::size_t x = random.uniformIndex (shapes.size ());
+    std::size_t y = random.uniformIndex (shapes.size () - 1);
+    y += y >= x;
+    std::string error;
+    if (!makeTrainingPair (shapes[x], shapes[y], n, AugmentationOptions (), InputNormalization (), true, random, pair,
+                           error)) {
+      std::fprintf (stderr, "%s\n", error.c_str ());
+      std::exit (1);
+    }
   }
   return batch;
+}
+
+/** \brief Drawing one batch of 8 pairs of 3000 points: the part of a training iteration that
+ * is not the step.
+ */
+void
+BM_DrawBatch (benchmark::State& state)
+{
+  const std::vector<TrainingShape> shapes = figureShapes (8);
+  Random random (6);
+  for (auto _ : state)
+    benchmark::DoNotOptimize (drawBatch (shapes, 8, 3000, random).data ());
 }
 
 void
@@ -127,11 +175,16 @@ trainingStep (benchmark::State& state, Objective objective)
   TrainingStep<float> step (network, options, 5);
   Adam<float> adam (network.getParameters ().size (), Adam<float>::Options ());
   Random random (6);
-  const std::vector<TrainingPair<float>> batch = randomBatch (8, 3000, random);
+  // A new batch each step, as in training; drawn beforehand, since BM_DrawBatch times that.
+  const std::vector<TrainingShape> shapes = figureShapes (8);
+  std::vector<std::vector<TrainingPair<float>>> batches;
+  for (int b = 0; b < 4; ++b)
+    batches.push_back (drawBatch (shapes, 8, 3000, random));
   LossValues values;
-  step.step (batch, adam, values);  // the first step allocates the buffers the others reuse
+  step.step (batches[0], adam, values);  // the first step allocates the buffers the others reuse
+  std::size_t next = 1;
   for (auto _ : state)
-    if (!step.step (batch, adam, values))
+    if (!step.step (batches[next++ % batches.size ()], adam, values))
       state.SkipWithError ("training step failed");
   setRates (state, step.stepFlops (8, 3000));
   state.counters["loss"] = values.total;
@@ -159,6 +212,7 @@ BENCHMARK (BM_Inference)
     ->Args ({100000, 8192})
     ->Unit (benchmark::kMillisecond)
     ->UseRealTime ();
+BENCHMARK (BM_DrawBatch)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_SupervisedStep)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_UnsupervisedStep)->Unit (benchmark::kMillisecond)->UseRealTime ();
 

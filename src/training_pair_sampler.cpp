@@ -43,32 +43,42 @@ shapeProblem (const TrainingShape& shape, int points, bool with_symmetry)
 }
 
 /** The sampled points of a shape, clean, and the sampled point nearest to any vertex: the
- * vertex itself when it is sampled (most lookups, as most vertices are), else a kd-tree's
- * answer, kept since many-to-one rows ask for one vertex several times.
+ * vertex itself when it is sampled (most lookups, as most vertices are), else the first
+ * sampled one of its TrainingShape::neighbours, else a kd-tree's answer, the tree built at the
+ * first such lookup. Answers are kept since many-to-one rows ask for one vertex several times.
  */
 class SampledPoints
 {
 public:
   SampledPoints (const TrainingShape& shape, const std::vector<int>& sample)
-  : shape_ (shape), points_ (new pcl::PointCloud<pcl::PointXYZ>), nearest_ (shape.vertices.size (), -1)
+  : shape_ (shape), points_ (new pcl::PointCloud<pcl::PointXYZ>), in_sample_ (shape.vertices.size (), -1)
   {
     points_->reserve (sample.size ());
     for (std::size_t k = 0; k < sample.size (); ++k) {
       points_->push_back (shape.vertices[sample[k]]);
-      nearest_[sample[k]] = int (k);
+      in_sample_[sample[k]] = int (k);
     }
-    tree_.setInputCloud (points_);
+    nearest_ = in_sample_;
   }
 
   /** The index in the sample of the sampled point nearest to vertex v of the shape. */
   int
   nearest (int v)
   {
-    if (nearest_[v] < 0) {
-      tree_.nearestKSearch (shape_.vertices[v], 1, found_, squared_);
-      nearest_[v] = found_.front ();
+    if (nearest_[v] >= 0)
+      return nearest_[v];
+    if (shape_.neighbours.size () == shape_.vertices.size () * std::size_t (training_shape_neighbours)) {
+      const int* list = &shape_.neighbours[std::size_t (v) * training_shape_neighbours];
+      for (int k = 0; k < training_shape_neighbours && list[k] >= 0; ++k)
+        if (in_sample_[list[k]] >= 0)
+          return nearest_[v] = in_sample_[list[k]];
     }
-    return nearest_[v];
+    if (!tree_built_) {
+      tree_.setInputCloud (points_);
+      tree_built_ = true;
+    }
+    tree_.nearestKSearch (shape_.vertices[v], 1, found_, squared_);
+    return nearest_[v] = found_.front ();
   }
 
   const pcl::PointCloud<pcl::PointXYZ>&
@@ -80,8 +90,9 @@ public:
 private:
   const TrainingShape& shape_;
   pcl::PointCloud<pcl::PointXYZ>::Ptr points_;
-  std::vector<int> nearest_;
+  std::vector<int> in_sample_, nearest_;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree_;
+  bool tree_built_ = false;
   std::vector<int> found_;
   std::vector<float> squared_;
 };

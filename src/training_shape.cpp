@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace pcl {
 namespace symmatch {
@@ -91,10 +92,32 @@ makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& e
     row_of_vertex[v] = tree_rows[best];
   }
 
+  // Each vertex's nearest other vertices, asked for one more than kept since the vertex
+  // itself (or a coincident one) is among the found; sorted again so ties go to the lower index.
+  const int kept = training_shape_neighbours, asked = std::min (kept + 1, n);
+  std::vector<int> neighbours (std::size_t (n) * std::size_t (kept), -1);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr vertices (new pcl::PointCloud<pcl::PointXYZ> (shape.vertices));
+  pcl::KdTreeFLANN<pcl::PointXYZ> vertex_tree;
+  vertex_tree.setInputCloud (vertices);
+  std::vector<int> order;
+  for (int v = 0; v < n; ++v) {
+    vertex_tree.nearestKSearch (shape.vertices[v], asked, found, squared);
+    order.resize (found.size ());
+    std::iota (order.begin (), order.end (), 0);
+    std::sort (order.begin (), order.end (),
+               [&] (int a, int b) { return squared[a] != squared[b] ? squared[a] < squared[b] : found[a] < found[b]; });
+    int* list = &neighbours[std::size_t (v) * std::size_t (kept)];
+    int filled = 0;
+    for (int f : order)
+      if (found[f] != v && filled < kept)
+        list[filled++] = found[f];
+  }
+
   out.name = shape.name;
   out.vertices = shape.vertices;
   out.row_of_vertex = std::move (row_of_vertex);
   out.row_vertex = shape.rows;
+  out.neighbours = std::move (neighbours);
   out.symmetric_vertex.clear ();
   if (!shape.symmetry_rows.empty ()) {
     out.symmetric_vertex.resize (std::size_t (n));

@@ -115,6 +115,39 @@ TEST (TrainingPairSampler, SameShapeMapsEachPointToItselfOrANearOne)
   }
 }
 
+TEST (TrainingPairSampler, NearestSampledPointWithAndWithoutNeighbourLists)
+{
+  // 20 of 642 points leave most vertices without a sampled neighbour in their lists, so the
+  // kd-tree answers; 300 leave almost none. A shape without lists always asks the tree.
+  const TrainingShape listed = trainingShape (mirroredSphere (3));
+  TrainingShape bare = listed;
+  bare.neighbours.clear ();
+  for (const int points : {20, 300}) {
+    TrainingPair<float> pairs[2];
+    for (int variant = 0; variant < 2; ++variant) {
+      const TrainingShape& shape = variant == 0 ? listed : bare;
+      Random random (9);
+      std::string error;
+      ASSERT_TRUE (makeTrainingPair (shape, shape, points, AugmentationOptions (), noNormalization (), true, random,
+                                     pairs[variant], error))
+          << error;
+    }
+    ASSERT_EQ (pairs[0].x, pairs[1].x);
+    ASSERT_EQ (pairs[0].y, pairs[1].y);
+    const TrainingPair<float>& pair = pairs[0];
+    for (int k = 0; k < points; ++k) {
+      Eigen::Vector3f mirror = pair.x.row (k).transpose ();
+      mirror.x () = -mirror.x ();
+      const float to_image = nearestRow (pair.y, pair.x.row (k).transpose ()).second;
+      const float to_mirror = nearestRow (pair.x, mirror).second;
+      for (const TrainingPair<float>& p : pairs) {
+        EXPECT_NEAR ((p.y.row (p.map_xy[k]) - p.x.row (k)).norm (), to_image, 1e-6f) << points << " " << k;
+        EXPECT_NEAR ((p.x.row (p.sym_x[k]).transpose () - mirror).norm (), to_mirror, 1e-6f) << points << " " << k;
+      }
+    }
+  }
+}
+
 TEST (TrainingPairSampler, MapFollowsTheRowsAcrossVertexOrders)
 {
   const DatasetShape a = mirroredSphere (3);
@@ -215,7 +248,7 @@ TEST (TrainingPairSampler, MirrorImagesCarryTheGroundTruthThroughTheSymmetry)
   augmentation.mirror = 0.5;
   int mirrored_clouds = 0, plain_clouds = 0;
   for (int seed = 1; seed <= 16; ++seed) {
-    Random random {std::uint64_t (seed)};
+    Random random{std::uint64_t (seed)};
     TrainingPair<float> pair;
     std::string error;
     // All vertices, in order: point k of a cloud is vertex k or its mirror image.

@@ -44,6 +44,59 @@ TEST (TrainingShape, IdentityRowsGiveIdentity)
   EXPECT_TRUE (out.symmetric_vertex.empty ());
 }
 
+TEST (TrainingShape, NeighboursAreTheNearestOtherVerticesInOrder)
+{
+  DatasetShape shape = sphereShape (2);
+  // A coincident copy of vertex 0: it must be listed (at distance 0) and not be confused with
+  // the vertex itself.
+  shape.vertices.push_back (shape.vertices[0]);
+  shape.rows.push_back (int (shape.vertices.size ()) - 1);
+  const int n = int (shape.vertices.size ()), k = training_shape_neighbours;
+  TrainingShape out;
+  std::string error;
+  ASSERT_TRUE (makeTrainingShape (shape, out, error)) << error;
+  ASSERT_EQ (out.neighbours.size (), std::size_t (n) * std::size_t (k));
+  for (int v = 0; v < n; ++v) {
+    std::vector<float> others;
+    for (int w = 0; w < n; ++w)
+      if (w != v)
+        others.push_back (squaredDistance (shape.vertices[v], shape.vertices[w]));
+    std::sort (others.begin (), others.end ());
+    for (int i = 0; i < k; ++i) {
+      const int w = out.neighbours[std::size_t (v) * k + i];
+      ASSERT_GE (w, 0);
+      ASSERT_LT (w, n);
+      EXPECT_NE (w, v);
+      EXPECT_FLOAT_EQ (squaredDistance (shape.vertices[v], shape.vertices[w]), others[i]) << v << " " << i;
+    }
+  }
+  EXPECT_EQ (out.neighbours[0], n - 1);
+  EXPECT_EQ (out.neighbours[std::size_t (n - 1) * k], 0);
+}
+
+TEST (TrainingShape, FewerVerticesThanNeighboursPadsTheLists)
+{
+  DatasetShape shape = sphereShape (0);  // the icosahedron's 12 vertices
+  const int n = int (shape.vertices.size ()), k = training_shape_neighbours;
+  ASSERT_LT (n, k + 1);
+  TrainingShape out;
+  std::string error;
+  ASSERT_TRUE (makeTrainingShape (shape, out, error)) << error;
+  ASSERT_EQ (out.neighbours.size (), std::size_t (n) * std::size_t (k));
+  for (int v = 0; v < n; ++v) {
+    const int* list = &out.neighbours[std::size_t (v) * k];
+    std::vector<int> listed (list, list + n - 1);
+    std::sort (listed.begin (), listed.end ());
+    std::vector<int> expected;
+    for (int w = 0; w < n; ++w)
+      if (w != v)
+        expected.push_back (w);
+    EXPECT_EQ (listed, expected) << v;
+    for (int i = n - 1; i < k; ++i)
+      EXPECT_EQ (list[i], -1) << v;
+  }
+}
+
 TEST (TrainingShape, RemeshedRowsGiveEachVertexItsNearestRow)
 {
   DatasetShape shape = sphereShape (2);

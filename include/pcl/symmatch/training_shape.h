@@ -11,6 +11,9 @@
 namespace pcl {
 namespace symmatch {
 
+/** \brief Length of each vertex's list in TrainingShape::neighbours. */
+constexpr int training_shape_neighbours = 16;
+
 /** \brief A dataset shape prepared for training: its vertices and, for every vertex, its place
  * in the dataset's shared rows, so that any vertex (not only a row vertex) has a ground-truth
  * partner on every other shape of the dataset and, with symmetry, on the shape itself.
@@ -30,10 +33,19 @@ struct TrainingShape
    * when the shape has no symmetry rows.
    */
   std::vector<int> symmetric_vertex;
+  /** \brief Per vertex, the training_shape_neighbours other vertices nearest to it (3D),
+   * nearest first, ties to the lower index, -1 past the last when the shape has fewer;
+   * vertex v's start at entry v * training_shape_neighbours. makeTrainingPair looks for the
+   * sampled point nearest to a vertex among them first, and builds a kd-tree over the sample
+   * only when none of them is sampled or this is empty: a tree per cloud and step made the
+   * batch's preparation a few percent of a training step.
+   */
+  std::vector<int> neighbours;
 };
 
 /** \brief Fills out from shape: row_of_vertex by a kd-tree over the row vertices (the identity
- * for same-order data), row_vertex = shape.rows, symmetric_vertex from shape.symmetry_rows.
+ * for same-order data), row_vertex = shape.rows, symmetric_vertex from shape.symmetry_rows,
+ * neighbours by a kd-tree over the vertices.
  * Returns false with error set to a one-line reason (no vertices, a non-finite vertex, no rows,
  * a row or symmetry row naming no vertex, symmetry rows of another length than the rows); out
  * is then unchanged.
