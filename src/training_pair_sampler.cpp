@@ -59,6 +59,8 @@ public:
       in_sample_[sample[k]] = int (k);
     }
     nearest_ = in_sample_;
+    if (shape.neighbours.size () == shape.vertices.size () * std::size_t (training_shape_neighbours))
+      lists_ = shape.neighbours.data ();
   }
 
   /** The index in the sample of the sampled point nearest to vertex v of the shape. */
@@ -67,8 +69,8 @@ public:
   {
     if (nearest_[v] >= 0)
       return nearest_[v];
-    if (shape_.neighbours.size () == shape_.vertices.size () * std::size_t (training_shape_neighbours)) {
-      const int* list = &shape_.neighbours[std::size_t (v) * training_shape_neighbours];
+    if (lists_) {
+      const int* list = lists_ + std::size_t (v) * training_shape_neighbours;
       for (int k = 0; k < training_shape_neighbours && list[k] >= 0; ++k)
         if (in_sample_[list[k]] >= 0)
           return nearest_[v] = in_sample_[list[k]];
@@ -91,6 +93,7 @@ private:
   const TrainingShape& shape_;
   pcl::PointCloud<pcl::PointXYZ>::Ptr points_;
   std::vector<int> in_sample_, nearest_;
+  const int* lists_ = nullptr;  // shape_.neighbours, when it holds a list for every vertex
   pcl::KdTreeFLANN<pcl::PointXYZ> tree_;
   bool tree_built_ = false;
   std::vector<int> found_;
