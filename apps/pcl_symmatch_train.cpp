@@ -46,6 +46,10 @@ printUsage (const char* program)
               "  -dataset NAME         faust_r (default), faust_a or scape_a\n"
               "  -folder DIR           instead of -data/-dataset: your own data (doc/evaluation.md)\n"
               "  -objective O          sup (default), unsup, nn or nn_nnsym\n"
+              "  -nn_loss L            how a soft map is held to the ground truth where the objective has\n"
+              "                        an L_NN term: position (default, the paper's L_NN: the row's\n"
+              "                        mean position) or likelihood (-log of the row's weight on the\n"
+              "                        true point; doc/training.md)\n"
               "  -gamma F              weight of the second term (default: 1 for sup and nn_nnsym, 0.2 for unsup)\n"
               "  -tau F                soft-map temperature (default 0.3)\n"
               "  -k N                  embedding size (default 20)\n"
@@ -163,6 +167,7 @@ main (int argc, char** argv)
                                                "-dataset",
                                                "-folder",
                                                "-objective",
+                                               "-nn_loss",
                                                "-gamma",
                                                "-tau",
                                                "-k",
@@ -197,9 +202,10 @@ main (int argc, char** argv)
   const std::string stem = output.size () > 6 && output.compare (output.size () - 6, 6, ".model") == 0
                                ? output.substr (0, output.size () - 6)
                                : output;
-  std::string objective = "sup", subsampling = "random", schedule = "constant";
+  std::string objective = "sup", nn_loss = "position", subsampling = "random", schedule = "constant";
   std::string checkpoint_path = stem + ".checkpoint", log_path = stem + ".csv", plot_prefix = stem;
   parse_argument (argc, argv, "-objective", objective);
+  parse_argument (argc, argv, "-nn_loss", nn_loss);
   parse_argument (argc, argv, "-subsampling", subsampling);
   parse_argument (argc, argv, "-schedule", schedule);
   parse_argument (argc, argv, "-checkpoint", checkpoint_path);
@@ -209,6 +215,10 @@ main (int argc, char** argv)
   TrainerOptions options;
   if (!parseObjective (objective, options.loss.objective)) {
     print_error ("unknown objective '%s' (sup, unsup, nn or nn_nnsym)\n", objective.c_str ());
+    return 1;
+  }
+  if (!parseMatchLoss (nn_loss, options.loss.match_loss)) {
+    print_error ("unknown nn_loss '%s' (position or likelihood)\n", nn_loss.c_str ());
     return 1;
   }
   if (!parseSubsampling (subsampling, options.augmentation.subsampling)) {
@@ -228,8 +238,8 @@ main (int argc, char** argv)
       validate_every = 250, checkpoint_every = 100, seed = 1, threads = 0;
   double minutes = 0.0, memory_limit = 0.9 * program::physicalMemoryGb ();
   if (!program::readOption (argc, argv, "-minutes", 0.0, minutes) ||
-      !program::readOption (argc, argv, "-memory_limit", 0.0, memory_limit) || !program::readOption (argc, argv, "-k", 1, k) ||
-      !program::readOption (argc, argv, "-pairs", 1, options.pairs) ||
+      !program::readOption (argc, argv, "-memory_limit", 0.0, memory_limit) ||
+      !program::readOption (argc, argv, "-k", 1, k) || !program::readOption (argc, argv, "-pairs", 1, options.pairs) ||
       !program::readOption (argc, argv, "-points", 2, options.points) ||
       !program::readOption (argc, argv, "-iterations", 1, iterations) ||
       !program::readOption (argc, argv, "-comm_rows", 1, comm_rows) ||
@@ -238,8 +248,7 @@ main (int argc, char** argv)
       !program::readOption (argc, argv, "-validation_rows", 1, validation_rows) ||
       !program::readOption (argc, argv, "-validate_every", 1, validate_every) ||
       !program::readOption (argc, argv, "-checkpoint_every", 1, checkpoint_every) ||
-      !program::readOption (argc, argv, "-seed", 0, seed) ||
-      !program::readOption (argc, argv, "-threads", 0, threads))
+      !program::readOption (argc, argv, "-seed", 0, seed) || !program::readOption (argc, argv, "-threads", 0, threads))
     return 1;
   if (schedule != "constant" && schedule != "cosine") {
     print_error ("unknown schedule '%s' (constant or cosine)\n", schedule.c_str ());
@@ -380,7 +389,8 @@ main (int argc, char** argv)
 
   const std::uint64_t first = trainer.getIteration ();
   program::ProgressBar progress (std::size_t (iterations), "iterations", std::size_t (first),
-                                 minutes > 0 ? 60.0 * minutes - seconds_before : std::numeric_limits<double>::infinity ());
+                                 minutes > 0 ? 60.0 * minutes - seconds_before
+                                             : std::numeric_limits<double>::infinity ());
   LossValues sum;
   int summed = 0;
   double step_seconds = 0.0;  // in this process, steps alone

@@ -5,6 +5,7 @@ namespace symmatch {
 
 #define PCL_SYMMATCH_INSTANTIATE_LOSSES(T)                                                                             \
   template T nnLoss<T> (const RowMatrixT<T>&, const MatrixT<T>&, const std::vector<int>&, RowMatrixT<T>*, T);          \
+  template T likelihoodLoss<T> (const RowMatrixT<T>&, const std::vector<int>&, RowMatrixT<T>*, T);                     \
   template T commSupLoss<T> (const RowMatrixT<T>&, const std::vector<int>&, const std::vector<int>&, RowMatrixT<T>*,   \
                              T, int);                                                                                  \
   template T commUnsLoss<T> (const RowMatrixT<T>&, const std::vector<int>&, const RowMatrixT<T>&,                      \

@@ -50,13 +50,15 @@ shapesKey (const std::vector<TrainingShape>& shapes)
 std::string
 TrainerOptions::describe () const
 {
-  return std::string ("objective ") + objectiveName (loss.objective) + ", gamma " + formatNumber (loss.gamma) +
-         ", tau " + formatNumber (loss.tau) + ", comm_rows " + std::to_string (loss.comm_rows) + ", flip_axis " +
-         std::to_string (loss.flip_axis) + ", pairs " + std::to_string (pairs) + ", points " + std::to_string (points) +
-         ", lr " + formatNumber (learning_rate) + ", cosine " + std::to_string (cosine_iterations) + ", subsampling " + subsamplingName (augmentation.subsampling) +
-         ", noise " + formatNumber (augmentation.noise) + ", outliers " + formatNumber (augmentation.outliers) +
-         ", rotation " + formatNumber (augmentation.rotation) + ", mirror " + formatNumber (augmentation.mirror) +
-         ", seed " + std::to_string (seed) + ", threads " + std::to_string (threads);
+  return std::string ("objective ") + objectiveName (loss.objective) + ", nn_loss " + matchLossName (loss.match_loss) +
+         ", gamma " + formatNumber (loss.gamma) + ", tau " + formatNumber (loss.tau) + ", comm_rows " +
+         std::to_string (loss.comm_rows) + ", flip_axis " + std::to_string (loss.flip_axis) + ", pairs " +
+         std::to_string (pairs) + ", points " + std::to_string (points) + ", lr " + formatNumber (learning_rate) +
+         ", cosine " + std::to_string (cosine_iterations) + ", subsampling " +
+         subsamplingName (augmentation.subsampling) + ", noise " + formatNumber (augmentation.noise) + ", outliers " +
+         formatNumber (augmentation.outliers) + ", rotation " + formatNumber (augmentation.rotation) + ", mirror " +
+         formatNumber (augmentation.mirror) + ", seed " + std::to_string (seed) + ", threads " +
+         std::to_string (threads);
 }
 
 bool
@@ -279,8 +281,7 @@ Trainer::deserializeState (const std::string& bytes, std::string& error)
   }
   const auto finite = [] (float value) { return std::isfinite (value); };
   if (!std::all_of (first.begin (), first.end (), finite) || !std::all_of (second.begin (), second.end (), finite) ||
-      std::any_of (second.begin (), second.end (), [] (float value) { return value < 0; }) ||
-      std::isnan (best_error)) {
+      std::any_of (second.begin (), second.end (), [] (float value) { return value < 0; }) || std::isnan (best_error)) {
     error = "the optimiser state is damaged (non-finite moments, a negative second moment or a NaN error)";
     return false;
   }

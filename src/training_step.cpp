@@ -30,6 +30,29 @@ objectiveName (Objective objective)
   return "unknown";
 }
 
+bool
+parseMatchLoss (const std::string& name, MatchLoss& loss)
+{
+  for (MatchLoss l : {MatchLoss::POSITION, MatchLoss::LIKELIHOOD})
+    if (name == matchLossName (l)) {
+      loss = l;
+      return true;
+    }
+  return false;
+}
+
+const char*
+matchLossName (MatchLoss loss)
+{
+  switch (loss) {
+  case MatchLoss::POSITION:
+    return "position";
+  case MatchLoss::LIKELIHOOD:
+    return "likelihood";
+  }
+  return "unknown";
+}
+
 double
 defaultGamma (Objective objective)
 {

@@ -70,6 +70,67 @@ TEST (NnLoss, RejectsMismatchedSizes)
   EXPECT_TRUE (std::isnan (nnLoss (s, Matrix (Matrix::Zero (5, 3)), {0, 1, 2})));
 }
 
+TEST (LikelihoodLoss, HandComputedCase)
+{
+  // Row 0 puts 0.25 on its true point 1, row 1 puts 1 on its true point 0.
+  RowMatrix s (2, 2);
+  s << 0.75, 0.25, 1.0, 0.0;
+  EXPECT_DOUBLE_EQ (likelihoodLoss (s, {1, 0}), -std::log (0.25));
+  EXPECT_DOUBLE_EQ (likelihoodLoss (s, {0, 0}), -std::log (0.75));
+}
+
+TEST (LikelihoodLoss, GradientMatchesFiniteDifferences)
+{
+  Random random (5);
+  RowMatrix s = randomSoftMap (7, 6, random);
+  const std::vector<int> map{0, 5, 2, 2, 1, 3, 4};
+  RowMatrix ds = RowMatrix::Constant (7, 6, 0.5);  // the gradient is added to what is there
+  likelihoodLoss (s, map, &ds, 0.7);
+  ds.array () -= 0.5;
+  expectGradientMatches (
+      s.data (), s.size (), [&] { return 0.7 * likelihoodLoss (s, map); }, ds.data ());
+}
+
+TEST (LikelihoodLoss, GradientThroughTheSoftMapMatchesFiniteDifferences)
+{
+  // Through the softmax the gradient is S - T at each row: bounded, however small S[i, T(i)].
+  Random random (6);
+  Matrix phi_x = randomMatrix<Matrix> (5, 4, random), phi_y = randomMatrix<Matrix> (6, 4, random);
+  const std::vector<int> map{1, 0, 5, 3, 3};
+  const double tau = 0.3;
+  const auto loss = [&] {
+    RowMatrix s;
+    softMap (phi_x, phi_y, tau, s);
+    return likelihoodLoss (s, map);
+  };
+  RowMatrix s, ds = RowMatrix::Zero (5, 6);
+  softMap (phi_x, phi_y, tau, s);
+  likelihoodLoss (s, map, &ds);
+  Matrix d_phi_x = Matrix::Zero (5, 4), d_phi_y = Matrix::Zero (6, 4);
+  softMapBackward (phi_x, phi_y, s, tau, ds, d_phi_x, d_phi_y);
+  expectGradientMatches (phi_x.data (), phi_x.size (), loss, d_phi_x.data ());
+  expectGradientMatches (phi_y.data (), phi_y.size (), loss, d_phi_y.data ());
+}
+
+TEST (LikelihoodLoss, ZeroWeightOnTheTruePointGivesAFiniteLoss)
+{
+  RowMatrix s (1, 2);
+  s << 1.0, 0.0;
+  RowMatrix ds = RowMatrix::Zero (1, 2);
+  const double loss = likelihoodLoss (s, {1}, &ds);
+  EXPECT_TRUE (std::isfinite (loss));
+  EXPECT_GT (loss, 700.0);  // -log of the smallest normal double, about 708
+  EXPECT_TRUE (ds.allFinite ());
+}
+
+TEST (LikelihoodLoss, RejectsMismatchedSizes)
+{
+  const RowMatrix s = RowMatrix::Constant (3, 4, 0.25);
+  EXPECT_TRUE (std::isnan (likelihoodLoss (s, {0, 1})));     // one map entry short
+  EXPECT_TRUE (std::isnan (likelihoodLoss (s, {0, 1, 4})));  // index outside Y
+  EXPECT_TRUE (std::isnan (likelihoodLoss (s, {0, 1, -1})));
+}
+
 TEST (CommSupLoss, EqualsTheDenseFormula)
 {
   Random random (4);

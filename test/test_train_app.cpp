@@ -247,7 +247,9 @@ TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
   expectFailure (folder + "-iterations 2 " + path ("b.model"), "continue that run with -resume");
   expectFailure (folder + "-iterations 2 -resume " + path ("c.model"), "cannot open");
   expectFailure (folder + "-iterations 2 -lr 0.002 -resume " + path ("b.model"), "other options");
+  expectFailure (folder + "-iterations 2 -nn_loss likelihood -resume " + path ("b.model"), "other options");
   expectFailure (folder + "-objective supervised " + path ("d.model"), "unknown objective 'supervised'");
+  expectFailure (folder + "-nn_loss centroid " + path ("d.model"), "unknown nn_loss 'centroid'");
   expectFailure (folder + "-subsampling grid " + path ("d.model"), "unknown subsampling 'grid'");
   expectFailure (folder + "-schedule step " + path ("d.model"), "unknown schedule 'step'");
   expectFailure ("-folder " + folder_ + " -points 1 " + path ("d.model"), "-points must be at least 2");

@@ -2,6 +2,8 @@
 #include "thread_sum.h"
 
 #include <pcl/symmatch/input_normalization.h>
+#include <pcl/symmatch/losses.h>
+#include <pcl/symmatch/soft_map.h>
 #include <pcl/symmatch/synthetic_figure.h>
 #include <pcl/symmatch/training_step.h>
 
@@ -46,12 +48,13 @@ smallBatch ()
 }
 
 void
-checkEndToEndGradient (Objective objective, int comm_rows)
+checkEndToEndGradient (Objective objective, int comm_rows, MatchLoss match_loss = MatchLoss::POSITION)
 {
   PointNet<double> network (tinyConfig ());
   network.initialize (2);
   LossOptions options;
   options.objective = objective;
+  options.match_loss = match_loss;
   options.gamma = 0.7;
   options.comm_rows = comm_rows;
   TrainingStep<double> step (network, options, 3);
@@ -106,6 +109,14 @@ TEST (TrainingStep, UnsupervisedGradientMatchesFiniteDifferences)
 TEST (TrainingStep, SampledUnsupervisedGradientMatchesFiniteDifferences)
 {
   checkEndToEndGradient (Objective::UNSUP, 3);
+}
+TEST (TrainingStep, LikelihoodSupervisedGradientMatchesFiniteDifferences)
+{
+  checkEndToEndGradient (Objective::SUP, 0, MatchLoss::LIKELIHOOD);
+}
+TEST (TrainingStep, LikelihoodNnSymGradientMatchesFiniteDifferences)
+{
+  checkEndToEndGradient (Objective::NN_NNSYM, 0, MatchLoss::LIKELIHOOD);
 }
 
 TEST (TrainingStep, DataParallelGradientsEqualTheWholeBatchGradient)
@@ -180,6 +191,51 @@ TEST (TrainingStep, TotalsWeighTheTermsAsTheMethodSays)
   EXPECT_TRUE (parseObjective ("nn_nnsym", parsed));
   EXPECT_EQ (parsed, Objective::NN_NNSYM);
   EXPECT_FALSE (parseObjective ("supervised", parsed));
+  MatchLoss match_loss = MatchLoss::POSITION;
+  EXPECT_TRUE (parseMatchLoss ("likelihood", match_loss));
+  EXPECT_EQ (match_loss, MatchLoss::LIKELIHOOD);
+  EXPECT_STREQ (matchLossName (MatchLoss::POSITION), "position");
+  EXPECT_FALSE (parseMatchLoss ("cross_entropy", match_loss));
+}
+
+TEST (TrainingStep, TheLikelihoodLossReplacesLnnOnly)
+{
+  // Same network and batch under either match loss: the regulariser is unchanged, and the
+  // first term is the mean over pairs of likelihoodLoss of the pair's soft map, with the
+  // embeddings of one forward pass over the whole batch.
+  PointNet<double> network (tinyConfig ());
+  network.initialize (5);
+  const std::vector<TrainingPair<double>> batch = smallBatch ();
+  LossOptions options;
+  options.objective = Objective::SUP;
+  LossValues position, likelihood;
+  ASSERT_TRUE (TrainingStep<double> (network, options).computeGradients (batch, position));
+  options.match_loss = MatchLoss::LIKELIHOOD;
+  ASSERT_TRUE (TrainingStep<double> (network, options).computeGradients (batch, likelihood));
+  EXPECT_NEAR (likelihood.regularizer, position.regularizer, 1e-12);
+
+  std::vector<int> offsets{0};
+  for (const TrainingPair<double>& pair : batch) {
+    offsets.push_back (offsets.back () + int (pair.x.rows ()));
+    offsets.push_back (offsets.back () + int (pair.y.rows ()));
+  }
+  MatrixT<double> points (offsets.back (), 3);
+  for (std::size_t p = 0; p < batch.size (); ++p) {
+    points.middleRows (offsets[2 * p], batch[p].x.rows ()) = batch[p].x;
+    points.middleRows (offsets[2 * p + 1], batch[p].y.rows ()) = batch[p].y;
+  }
+  PointNet<double>::Tape tape;
+  ASSERT_TRUE (network.forward (points, offsets, tape));
+  double expected = 0;
+  for (std::size_t p = 0; p < batch.size (); ++p) {
+    const MatrixT<double> phi_x = tape.embedding.middleRows (offsets[2 * p], batch[p].x.rows ());
+    const MatrixT<double> phi_y = tape.embedding.middleRows (offsets[2 * p + 1], batch[p].y.rows ());
+    RowMatrixT<double> s;
+    softMap (phi_x, phi_y, options.tau, s);
+    expected += likelihoodLoss (s, batch[p].map_xy) / double (batch.size ());
+  }
+  EXPECT_NEAR (likelihood.nn, expected, 1e-12);
+  EXPECT_GT (std::abs (likelihood.nn - position.nn), 0.1);
 }
 
 TEST (TrainingStep, RejectsMalformedBatches)
@@ -261,12 +317,18 @@ TEST (TrainingStep, TrainingIsBitIdenticalForASeedAndThreadCount)
   EXPECT_EQ (std::memcmp (first.data (), second.data (), first.size () * sizeof (float)), 0);
 }
 
-TEST (TrainingStep, ShortTrainingOnSyntheticFiguresLearnsTheMap)
+namespace {
+
+struct ShortTraining
 {
-  // A few seconds of supervised training on synthetic figures in random poses: the loss
-  // falls at least 3-fold (measured: 31.1 -> 8.5) and the nearest-neighbour map between two
-  // unseen poses is at least 5 times more accurate than a random map (measured: 0.051 against
-  // 0.347 of the height).
+  double initial_loss, final_loss;  //!< means of the first and the last 10 steps
+  double learned, random;           //!< map errors between two unseen poses, as fractions of the height
+};
+
+// A few seconds of supervised training on synthetic figures in random poses.
+ShortTraining
+trainOnSyntheticFigures (MatchLoss match_loss)
+{
   const int n = 400;
   const SyntheticFigure figure (FigureProportions (), n, 11);
   const float height = figure.getProportions ().getHeight ();
@@ -287,6 +349,7 @@ TEST (TrainingStep, ShortTrainingOnSyntheticFiguresLearnsTheMap)
   network.setNumberOfThreads (2);
   LossOptions options;
   options.objective = Objective::SUP;
+  options.match_loss = match_loss;
   TrainingStep<float> step (network, options, 13);
   Adam<float>::Options adam_options;
   adam_options.learning_rate = 2e-3;
@@ -303,7 +366,7 @@ TEST (TrainingStep, ShortTrainingOnSyntheticFiguresLearnsTheMap)
       batch[p].sym_x = batch[p].sym_y = figure.getSymmetry ();
     }
     LossValues values;
-    ASSERT_TRUE (step.step (batch, adam, values));
+    EXPECT_TRUE (step.step (batch, adam, values));
     losses.push_back (values.total);
   }
   const auto mean = [&] (int first, int count) {
@@ -312,13 +375,11 @@ TEST (TrainingStep, ShortTrainingOnSyntheticFiguresLearnsTheMap)
       total += losses[i];
     return total / count;
   };
-  const double initial = mean (0, 10), final = mean (steps - 10, 10);
-  EXPECT_LT (final, initial / 3) << "initial " << initial << ", final " << final;
 
   const Eigen::MatrixXf test_x = cloud (7), test_y = cloud (8);
   Eigen::MatrixXf phi_x, phi_y;
-  ASSERT_TRUE (network.embed (test_x, phi_x, 2));
-  ASSERT_TRUE (network.embed (test_y, phi_y, 2));
+  EXPECT_TRUE (network.embed (test_x, phi_x, 2));
+  EXPECT_TRUE (network.embed (test_y, phi_y, 2));
   const Eigen::MatrixXf points_y = figure.computePoints (FigurePose::randomPose (8, 0.8f));
   const double learned = mapError (phi_x, phi_y, points_y, height);
   // A random map: each point matched to a uniformly drawn point.
@@ -327,9 +388,32 @@ TEST (TrainingStep, ShortTrainingOnSyntheticFiguresLearnsTheMap)
   for (int i = 0; i < n; ++i)
     random_error += (points_y.row (int (random.uniformIndex (n))) - points_y.row (i)).norm ();
   random_error /= n * double (height);
-  EXPECT_LT (learned, random_error / 5) << "learned " << learned << ", random " << random_error;
-  RecordProperty ("map_error_learned", std::to_string (learned));
-  RecordProperty ("map_error_random", std::to_string (random_error));
-  std::printf ("loss %.2f -> %.2f; map error %.4f (random %.4f) of the height\n", initial, final, learned,
-               random_error);
+  const ShortTraining result{mean (0, 10), mean (steps - 10, 10), learned, random_error};
+  std::printf ("%s: loss %.2f -> %.2f; map error %.4f (random %.4f) of the height\n", matchLossName (match_loss),
+               result.initial_loss, result.final_loss, learned, random_error);
+  return result;
+}
+
+}  // namespace
+
+TEST (TrainingStep, ShortTrainingOnSyntheticFiguresLearnsTheMap)
+{
+  // The loss falls at least 3-fold (measured: 31.1 -> 8.5) and the nearest-neighbour map is
+  // at least 5 times more accurate than a random map (measured: 0.051 against 0.347).
+  const ShortTraining r = trainOnSyntheticFigures (MatchLoss::POSITION);
+  EXPECT_LT (r.final_loss, r.initial_loss / 3) << "initial " << r.initial_loss << ", final " << r.final_loss;
+  EXPECT_LT (r.learned, r.random / 5) << "learned " << r.learned << ", random " << r.random;
+  RecordProperty ("map_error_learned", std::to_string (r.learned));
+  RecordProperty ("map_error_random", std::to_string (r.random));
+}
+
+TEST (TrainingStep, ShortTrainingWithTheLikelihoodLossLearnsTheMap)
+{
+  // Its loss has a floor far above zero (the embeddings are unit vectors, so at tau 0.3 no
+  // row can put more than e^(2 / 0.3) times the weight of any other point on its true point):
+  // it falls by at least a fifth (measured: 1873.6 -> 1352.1). The map is at least 5 times
+  // more accurate than a random map (measured: 0.034, against 0.053 with L_NN).
+  const ShortTraining r = trainOnSyntheticFigures (MatchLoss::LIKELIHOOD);
+  EXPECT_LT (r.final_loss, 0.8 * r.initial_loss) << "initial " << r.initial_loss << ", final " << r.final_loss;
+  EXPECT_LT (r.learned, r.random / 5) << "learned " << r.learned << ", random " << r.random;
 }

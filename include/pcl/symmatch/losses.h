@@ -16,6 +16,18 @@ Scalar
 nnLoss (const RowMatrixT<Scalar>& s, const MatrixT<Scalar>& points_y, const std::vector<int>& map_xy,
         RowMatrixT<Scalar>* ds = nullptr, Scalar weight = Scalar (1));
 
+/** \brief Likelihood loss of one pair: L = -sum_i log S[i, map_xy[i]], each row of the soft
+ * map S (n_X x n_Y) scored by the weight it puts on its ground-truth point. L_NN scores a
+ * row by the mean of its positions, which a blurred row can get right while its largest
+ * weight, the point a nearest-neighbour search returns, is elsewhere; this loss scores the
+ * weight itself. When ds is given, adds weight * dL/dS to it (non-zero only at the
+ * ground-truth entries). Returns NaN (PCL_ERROR) if sizes disagree.
+ */
+template <typename Scalar>
+Scalar
+likelihoodLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& map_xy, RowMatrixT<Scalar>* ds = nullptr,
+                Scalar weight = Scalar (1));
+
 /** \brief Supervised commutativity loss of one pair: |T_X S - S T_Y|_F (not squared), with the
  * ground-truth symmetry maps as indices (sym_x[i]: the point of X symmetric to point i), so
  * both products are gathers and scatters of S: O(n^2). Any index maps are allowed, not only

@@ -25,6 +25,21 @@ parseObjective (const std::string& name, Objective& objective);
 const char*
 objectiveName (Objective objective);
 
+/** \brief How a soft map is held to its ground-truth map: wherever the objective has an L_NN
+ * term (the pairwise map, and the self-maps of NN_NNSYM), that term is one of these.
+ */
+enum class MatchLoss
+{
+  POSITION,   //!< L_NN, the paper's: |S P_Y - T P_Y|^2, the row's mean position against the true one
+  LIKELIHOOD  //!< -sum_i log S[i, T(i)], the row's weight on the true point (likelihoodLoss)
+};
+
+/** \brief "position", "likelihood"; false for another name. */
+bool
+parseMatchLoss (const std::string& name, MatchLoss& loss);
+const char*
+matchLossName (MatchLoss loss);
+
 /** \brief The paper's gamma: 1 for sup (and for the NN_sym ablation), 0.2 for unsup, 0 for nn. */
 double
 defaultGamma (Objective objective);
@@ -43,6 +58,7 @@ struct TrainingPair
 struct LossOptions
 {
   Objective objective = Objective::SUP;
+  MatchLoss match_loss = MatchLoss::POSITION;
   double gamma = 1.0;
   double tau = 0.3;
   /** \brief Rows of A sampled by the unsupervised commutativity estimator; a value <= 0 or at
@@ -132,6 +148,10 @@ private:
   checkBatch (const std::vector<TrainingPair<Scalar>>& batch) const;
   int
   cloudsPerPair () const;
+  /** \brief The options' match loss of soft map s against map (into points when it is L_NN). */
+  Scalar
+  matchLoss (const RowMatrixT<Scalar>& s, const MatrixT<Scalar>& points, const std::vector<int>& map,
+             RowMatrixT<Scalar>* ds, Scalar weight) const;
 
   PointNet<Scalar>& network_;
   LossOptions options_;

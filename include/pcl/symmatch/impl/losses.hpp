@@ -5,6 +5,7 @@
 
 #include <pcl/console/print.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -43,6 +44,25 @@ nnLoss (const RowMatrixT<Scalar>& s, const MatrixT<Scalar>& points_y, const std:
   if (ds)
     multiply (residual, points_y.transpose (), *ds, Scalar (2) * weight, Scalar (1));
   return residual.squaredNorm ();
+}
+
+template <typename Scalar>
+Scalar
+likelihoodLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& map_xy, RowMatrixT<Scalar>* ds, Scalar weight)
+{
+  if (!detail::indicesInRange (map_xy, s.rows (), s.cols ())) {
+    PCL_ERROR ("[pcl::symmatch::likelihoodLoss] soft map and ground-truth map disagree in size\n");
+    return std::numeric_limits<Scalar>::quiet_NaN ();
+  }
+  Scalar loss = 0;
+  for (Eigen::Index i = 0; i < s.rows (); ++i) {
+    // A weight that underflowed to zero counts as the smallest normal one, not as infinity.
+    const Scalar p = std::max (s (i, map_xy[i]), std::numeric_limits<Scalar>::min ());
+    loss -= std::log (p);
+    if (ds)
+      (*ds) (i, map_xy[i]) -= weight / p;
+  }
+  return loss;
 }
 
 template <typename Scalar>

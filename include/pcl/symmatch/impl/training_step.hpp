@@ -129,7 +129,7 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
 
     softMap (phi_x, phi_y, tau, s_xy, threads);
     ds_xy.setZero (s_xy.rows (), s_xy.cols ());
-    const Scalar nn = nnLoss (s_xy, pair.y, pair.map_xy, &ds_xy, weight);
+    const Scalar nn = matchLoss (s_xy, pair.y, pair.map_xy, &ds_xy, weight);
     Scalar regularizer = 0;
     switch (options_.objective) {
     case Objective::NN:
@@ -144,8 +144,8 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
         const Matrix target = flip (side == 0 ? pair.x : pair.y);
         softMap (phi[c], phi[c + 1], tau, s_aux, threads);
         ds_aux.setZero (s_aux.rows (), s_aux.cols ());
-        regularizer += Scalar (0.5) * nnLoss (s_aux, target, side == 0 ? pair.sym_x : pair.sym_y, &ds_aux,
-                                              Scalar (0.5) * weight * gamma);
+        regularizer += Scalar (0.5) * matchLoss (s_aux, target, side == 0 ? pair.sym_x : pair.sym_y, &ds_aux,
+                                                 Scalar (0.5) * weight * gamma);
         softMapBackward (phi[c], phi[c + 1], s_aux, tau, ds_aux, d_phi[c], d_phi[c + 1], threads);
       }
       break;
@@ -206,14 +206,24 @@ TrainingStep<Scalar>::step (const std::vector<TrainingPair<Scalar>>& batch, Adam
 }
 
 template <typename Scalar>
+Scalar
+TrainingStep<Scalar>::matchLoss (const RowMatrixT<Scalar>& s, const MatrixT<Scalar>& points,
+                                 const std::vector<int>& map, RowMatrixT<Scalar>* ds, Scalar weight) const
+{
+  return options_.match_loss == MatchLoss::LIKELIHOOD ? likelihoodLoss (s, map, ds, weight)
+                                                      : nnLoss (s, points, map, ds, weight);
+}
+
+template <typename Scalar>
 double
 TrainingStep<Scalar>::stepFlops (std::size_t n_pairs, std::size_t n) const
 {
   const std::size_t clouds = n_pairs * cloudsPerPair ();
   const double nn = double (n), k = double (network_.getConfig ().embedding_size);
   double flops = network_.forwardFlops (clouds * n, clouds) + network_.backwardFlops (clouds * n, clouds);
-  // A soft map costs one n x n x k product forward and two backward; L_NN two n x n x 3.
-  const double soft_map = 6 * nn * nn * k, nn_loss = 12 * nn * nn;
+  // A soft map costs one n x n x k product forward and two backward; L_NN two n x n x 3,
+  // the likelihood loss nothing of that order.
+  const double soft_map = 6 * nn * nn * k, nn_loss = options_.match_loss == MatchLoss::POSITION ? 12 * nn * nn : 0.0;
   double per_pair = soft_map + nn_loss;
   if (options_.objective == Objective::NN_NNSYM)
     per_pair += 2 * (soft_map + nn_loss);
