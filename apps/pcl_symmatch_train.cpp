@@ -64,6 +64,7 @@ printUsage (const char* program)
               "  -subsampling S        random (default) or farthest: how the points of a cloud are drawn\n"
               "  -noise F              Gaussian noise sigma as a fraction of the height (default 0: off)\n"
               "  -outliers F           fraction of points replaced by uniform ones in the box (default 0)\n"
+              "  -scale F              largest random stretch of each axis, as 1 + F (default 0: off)\n"
               "  -rotation F           largest random rotation about the up axis, radians (default 0)\n"
               "  -mirror F             probability that a cloud is its shape's mirror image, its ground\n"
               "                        truth carried over by the symmetry (needs it; default 0: off)\n"
@@ -181,6 +182,7 @@ main (int argc, char** argv)
                                                "-subsampling",
                                                "-noise",
                                                "-outliers",
+                                               "-scale",
                                                "-rotation",
                                                "-mirror",
                                                "-validation_shapes",
@@ -231,6 +233,7 @@ main (int argc, char** argv)
       !program::readOption (argc, argv, "-lr", 0.0, options.learning_rate) ||
       !program::readOption (argc, argv, "-noise", 0.0, options.augmentation.noise) ||
       !program::readOption (argc, argv, "-outliers", 0.0, options.augmentation.outliers) ||
+      !program::readOption (argc, argv, "-scale", 0.0, options.augmentation.scale) ||
       !program::readOption (argc, argv, "-rotation", 0.0, options.augmentation.rotation) ||
       !program::readOption (argc, argv, "-mirror", 0.0, options.augmentation.mirror))
     return 1;

@@ -42,6 +42,10 @@ checkAugmentation (const AugmentationOptions& options, std::string& error)
     error = "augmentation outlier fraction must be in [0, 1), not " + std::to_string (options.outliers);
     return false;
   }
+  if (!std::isfinite (options.scale) || options.scale < 0) {
+    error = "augmentation scale must be finite and >= 0, not " + std::to_string (options.scale);
+    return false;
+  }
   if (!std::isfinite (options.rotation) || options.rotation < 0) {
     error = "augmentation rotation must be finite and >= 0, not " + std::to_string (options.rotation);
     return false;
@@ -116,6 +120,16 @@ augment (pcl::PointCloud<pcl::PointXYZ>& cloud, const AugmentationOptions& optio
     return;
   Eigen::Vector3f low, high;
   Eigen::Vector3d centroid;
+  if (options.scale > 0 && finiteExtent (cloud, low, high, centroid)) {
+    const double largest = std::log1p (options.scale);
+    Eigen::Vector3d factor;
+    for (int axis = 0; axis < 3; ++axis)
+      factor[axis] = std::exp (random.uniform (-largest, largest));
+    for (auto& point : cloud)
+      if (pcl::isFinite (point))
+        for (int axis = 0; axis < 3; ++axis)
+          point.data[axis] = float (centroid[axis] + factor[axis] * (point.data[axis] - centroid[axis]));
+  }
   if (options.noise > 0 && finiteExtent (cloud, low, high, centroid)) {
     const double sigma = options.noise * double (high.y () - low.y ());
     // One fixed order (point by point, x y z) keeps the stream reproducible, as addGaussianNoise.

@@ -56,9 +56,9 @@ TrainerOptions::describe () const
          std::to_string (pairs) + ", points " + std::to_string (points) + ", lr " + formatNumber (learning_rate) +
          ", cosine " + std::to_string (cosine_iterations) + ", subsampling " +
          subsamplingName (augmentation.subsampling) + ", noise " + formatNumber (augmentation.noise) + ", outliers " +
-         formatNumber (augmentation.outliers) + ", rotation " + formatNumber (augmentation.rotation) + ", mirror " +
-         formatNumber (augmentation.mirror) + ", seed " + std::to_string (seed) + ", threads " +
-         std::to_string (threads);
+         formatNumber (augmentation.outliers) + ", scale " + formatNumber (augmentation.scale) + ", rotation " +
+         formatNumber (augmentation.rotation) + ", mirror " + formatNumber (augmentation.mirror) + ", seed " +
+         std::to_string (seed) + ", threads " + std::to_string (threads);
 }
 
 bool

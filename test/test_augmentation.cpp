@@ -40,6 +40,15 @@ box ()
   return cloud;
 }
 
+Eigen::Vector3d
+centroidOf (const Cloud& cloud)
+{
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero ();
+  for (const auto& point : cloud)
+    centroid += point.getVector3fMap ().cast<double> ();
+  return centroid / double (cloud.size ());
+}
+
 double
 minimumDistance (const Cloud& cloud, const std::vector<int>& indices)
 {
@@ -81,11 +90,13 @@ TEST (Augmentation, CheckRefusesOutOfRangeStrengths)
   };
   expect_refused (&AugmentationOptions::noise, {-0.1, nan, inf});
   expect_refused (&AugmentationOptions::outliers, {-0.1, 1.0, nan});
+  expect_refused (&AugmentationOptions::scale, {-0.1, nan, inf});
   expect_refused (&AugmentationOptions::rotation, {-0.1, nan, inf});
   expect_refused (&AugmentationOptions::mirror, {-0.1, 1.5, nan});
   AugmentationOptions fine;
   fine.noise = 0.0059;
   fine.outliers = 0.999;
+  fine.scale = 0.2;
   fine.rotation = 3.2;
   fine.mirror = 1;
   EXPECT_TRUE (checkAugmentation (fine, error)) << error;
@@ -248,10 +259,7 @@ TEST (Augmentation, OutliersReplaceTheFractionInsideTheBox)
 TEST (Augmentation, RotationTurnsAboutTheVerticalAxisThroughTheCentroid)
 {
   Cloud clean = box ();
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero ();
-  for (const auto& point : clean)
-    centroid += point.getVector3fMap ().cast<double> ();
-  centroid /= double (clean.size ());
+  const Eigen::Vector3d centroid = centroidOf (clean);
   AugmentationOptions options;
   options.rotation = 0.5;
   Random random (10);
@@ -280,6 +288,36 @@ TEST (Augmentation, RotationTurnsAboutTheVerticalAxisThroughTheCentroid)
   }
   EXPECT_GT (positive, 3);
   EXPECT_LT (positive, 17);
+}
+
+TEST (Augmentation, ScalingStretchesEachAxisAboutTheCentroidWithinItsBound)
+{
+  const Cloud clean = box ();
+  const Eigen::Vector3d centroid = centroidOf (clean);
+  AugmentationOptions options;
+  options.scale = 0.25;
+  Random random (13);
+  Eigen::Vector3d smallest = Eigen::Vector3d::Constant (10), largest = Eigen::Vector3d::Zero ();
+  for (int trial = 0; trial < 40; ++trial) {
+    Cloud cloud = clean;
+    augment (cloud, options, random);
+    // One factor per axis, the same for every point: read it off the first point off-centre.
+    Eigen::Vector3d factor;
+    for (int axis = 0; axis < 3; ++axis)
+      factor[axis] = (cloud[0].data[axis] - centroid[axis]) / (clean[0].data[axis] - centroid[axis]);
+    for (std::size_t i = 0; i < clean.size (); ++i)
+      for (int axis = 0; axis < 3; ++axis)
+        ASSERT_NEAR (cloud[i].data[axis], centroid[axis] + factor[axis] * (clean[i].data[axis] - centroid[axis]), 1e-5)
+            << i << " " << axis;
+    EXPECT_LE (factor.maxCoeff (), 1.25 + 1e-5);
+    EXPECT_GE (factor.minCoeff (), 1 / 1.25 - 1e-5);
+    smallest = smallest.cwiseMin (factor);
+    largest = largest.cwiseMax (factor);
+    EXPECT_GT ((factor.array () - factor[0]).abs ().maxCoeff (), 1e-4);  // anisotropic
+  }
+  // Log-uniform over the whole range, on every axis.
+  EXPECT_LT (smallest.maxCoeff (), 0.85);
+  EXPECT_GT (largest.minCoeff (), 1.15);
 }
 
 }  // namespace

@@ -327,7 +327,7 @@ TEST_F (BadInputSweep, WrongFlagValues)
       expectRefused (EVAL_APP, flag + " '" + value + "'" + folder + "-method trivial,fpfh,shot -csv " + output ("e.csv"),
                      flag);
     for (const std::string flag : {"-lr", "-gamma", "-tau", "-k", "-pairs", "-points", "-iterations", "-minutes",
-                                   "-comm_rows", "-noise", "-outliers", "-rotation", "-mirror",
+                                   "-comm_rows", "-noise", "-outliers", "-scale", "-rotation", "-mirror",
                                    "-validate_every",
                                    "-checkpoint_every", "-seed", "-threads", "-memory_limit"})
       expectRefused (TRAIN_APP, flag + " '" + value + "'" + folder + output ("t.model"), flag);

@@ -37,6 +37,12 @@ struct AugmentationOptions
   double noise = 0.0;
   /** \brief Fraction of the points replaced by uniform samples in the cloud's bounding box. */
   double outliers = 0.0;
+  /** \brief Largest relative stretch of a random anisotropic scaling about the centroid: each
+   * axis is scaled by its own factor, log-uniform in [1 / (1 + scale), 1 + scale]. The model's
+   * input normalisation removes a common scale, so what this changes is the body's proportions
+   * (height against width and depth), the way one person differs from another.
+   */
+  double scale = 0.0;
   /** \brief Largest |angle| (radians) of a random rotation about the up axis y, through the
    * centroid.
    */
@@ -52,8 +58,8 @@ struct AugmentationOptions
   double mirror = 0.0;
 };
 
-/** \brief False with a one-line reason unless noise >= 0, 0 <= outliers < 1, rotation >= 0
- * and 0 <= mirror <= 1, all finite.
+/** \brief False with a one-line reason unless noise >= 0, 0 <= outliers < 1, scale >= 0,
+ * rotation >= 0 and 0 <= mirror <= 1, all finite.
  */
 bool
 checkAugmentation (const AugmentationOptions& options, std::string& error);
@@ -66,8 +72,9 @@ checkAugmentation (const AugmentationOptions& options, std::string& error);
 std::vector<int>
 subsample (const pcl::PointCloud<pcl::PointXYZ>& cloud, int count, Subsampling method, Random& random);
 
-/** \brief Applies noise, then outliers, then rotation (each only when its strength is
- * non-zero, so a zero strength draws nothing from random), in place. Extents and centroid are
+/** \brief Applies scaling (so that noise is relative to the scaled height and the axes
+ * scaled are the body's, before it turns), then noise, outliers and rotation, each only when
+ * its strength is non-zero (so a zero strength draws nothing from random), in place. Extents and centroid are
  * those of the finite points; non-finite points stay as they are. Options that fail
  * checkAugmentation leave the cloud unchanged.
  */
