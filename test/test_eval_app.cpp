@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -169,25 +170,61 @@ TEST_F (EvalAppTest, WithoutDataIsAClearError)
   EXPECT_NE (line.find ("no data"), std::string::npos) << line;
 }
 
-TEST (EvalAppRealData, TrivialBaselineOnTwoFaustPairs)
+/** \brief The real benchmark's folder, or empty (with the reason in skip) when it is absent. */
+std::string
+realData (std::string& skip)
 {
   const char* environment = std::getenv ("SYMMATCH_DATA");
   const std::string root = environment ? environment : SYMMATCH_TEST_DATA;
-  if (!fs::is_directory (fs::path (root) / "faust_r"))
-    GTEST_SKIP () << "no benchmark data at " << root << " (set SYMMATCH_DATA): skipped";
+  if (fs::is_directory (fs::path (root) / "faust_r"))
+    return root;
+  skip = "no benchmark data at " + root + " (set SYMMATCH_DATA): skipped";
+  return "";
+}
+
+/** \brief Runs the eval app on the real data with arguments, and returns the mean error (x100)
+ * of the table's row that starts with marker, or NaN (with the app's output as a failure).
+ */
+double
+realDataMean (const std::string& root, const std::string& arguments, const std::string& marker)
+{
   TemporaryDirectory directory ("test_eval_app_real");
   const fs::path out = fs::path (directory.path ()) / "out.txt";
   const int raw = std::system (
-      (std::string (EVAL_APP) + " -data " + root + " -method trivial -pairs 2 > " + out.string () + " 2>&1").c_str ());
+      (std::string (EVAL_APP) + " -data " + root + " " + arguments + " > " + out.string () + " 2>&1").c_str ());
   std::ifstream in (out);
   std::stringstream text;
   text << in.rdbuf ();
-  ASSERT_EQ (WEXITSTATUS (raw), 0) << text.str ();
-  const std::string marker = "| faust_r | match | trivial | 2 | ";
   const std::size_t at = text.str ().find (marker);
-  ASSERT_NE (at, std::string::npos) << text.str ();
+  if (WEXITSTATUS (raw) != 0 || at == std::string::npos) {
+    ADD_FAILURE () << arguments << ":\n" << text.str ();
+    return std::numeric_limits<double>::quiet_NaN ();
+  }
+  return std::stod (text.str ().substr (at + marker.size ()));
+}
+
+TEST (EvalAppRealData, TrivialBaselineOnTwoFaustPairs)
+{
+  std::string skip;
+  const std::string root = realData (skip);
+  if (root.empty ())
+    GTEST_SKIP () << skip;
   // Centred nearest points land on the right body part often, but far from always.
-  const double mean = std::stod (text.str ().substr (at + marker.size ()));
+  const double mean = realDataMean (root, "-method trivial -pairs 2", "| faust_r | match | trivial | 2 | ");
   EXPECT_GT (mean, 1.0);
   EXPECT_LT (mean, 30.0);
+}
+
+TEST (EvalAppRealData, InstalledModelsOnFaustR)
+{
+  std::string skip;
+  const std::string root = realData (skip);
+  if (root.empty ())
+    GTEST_SKIP () << skip;
+  // Each task's default model, against a bar that trained models meet with room to spare
+  // (doc/benchmarks.md: about 3 x100). The five symmetry shapes, 080, 084, 088, 092 and 096,
+  // include an asymmetric pose and a turned body, which a model never shown mirror images
+  // gets wrong: the matching model scores 11.2 there, the symmetry model 3.3.
+  EXPECT_LT (realDataMean (root, "-pairs 2", "| faust_r | match | learned | 2 | "), 5.0);
+  EXPECT_LT (realDataMean (root, "-task symmetry -pairs 5", "| faust_r | symmetry | learned | 5 | "), 5.0);
 }
