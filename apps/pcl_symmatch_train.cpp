@@ -5,6 +5,7 @@
 #include "progress_bar.h"
 
 #include <pcl/symmatch/checkpoint.h>
+#include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/svg_plot.h>
 #include <pcl/symmatch/trainer.h>
 #include <pcl/symmatch/validation.h>
@@ -75,6 +76,8 @@ printUsage (const char* program)
               "  -checkpoint FILE      checkpoint (default: <output>.checkpoint)\n"
               "  -checkpoint_every N   iterations between checkpoints (default 100)\n"
               "  -resume               continue the run of the checkpoint\n"
+              "  -init FILE            start from this model's weights instead of random ones\n"
+              "                        (fine-tuning; same -k; not with -resume)\n"
               "  -log FILE             CSV log (default: <output>.csv)\n"
               "  -plot PREFIX          loss and validation curves as PREFIX_loss.svg, PREFIX_validation.svg\n"
               "                        (default: <output> without .model)\n"
@@ -191,6 +194,7 @@ main (int argc, char** argv)
                                                "-validate_every",
                                                "-checkpoint",
                                                "-checkpoint_every",
+                                               "-init",
                                                "-log",
                                                "-plot",
                                                "-seed",
@@ -205,7 +209,7 @@ main (int argc, char** argv)
                                ? output.substr (0, output.size () - 6)
                                : output;
   std::string objective = "sup", nn_loss = "position", subsampling = "random", schedule = "constant";
-  std::string checkpoint_path = stem + ".checkpoint", log_path = stem + ".csv", plot_prefix = stem;
+  std::string checkpoint_path = stem + ".checkpoint", log_path = stem + ".csv", plot_prefix = stem, init_path;
   parse_argument (argc, argv, "-objective", objective);
   parse_argument (argc, argv, "-nn_loss", nn_loss);
   parse_argument (argc, argv, "-subsampling", subsampling);
@@ -213,6 +217,7 @@ main (int argc, char** argv)
   parse_argument (argc, argv, "-checkpoint", checkpoint_path);
   parse_argument (argc, argv, "-log", log_path);
   parse_argument (argc, argv, "-plot", plot_prefix);
+  parse_argument (argc, argv, "-init", init_path);
 
   TrainerOptions options;
   if (!parseObjective (objective, options.loss.objective)) {
@@ -275,6 +280,16 @@ main (int argc, char** argv)
     print_error ("%s exists: continue that run with -resume, or remove it to start again\n", checkpoint_path.c_str ());
     return 1;
   }
+  // A resumed run's weights are the checkpoint's; an initial model would be silently ignored.
+  if (resume && !init_path.empty ()) {
+    print_error ("-init starts a run and -resume continues one: give one of them\n");
+    return 1;
+  }
+  EmbeddingModel::Ptr initial;
+  if (!init_path.empty () && !(initial = loadModel (init_path, error))) {
+    print_error ("-init: %s\n", error.c_str ());
+    return 1;
+  }
 
   // The data: training shapes, and the last ones of the split held out for validation.
   DatasetDescription dataset;
@@ -316,7 +331,7 @@ main (int argc, char** argv)
   PointNetConfig config;
   config.embedding_size = k;
   Trainer trainer (options, config, normalization);
-  if (!trainer.setShapes (std::move (training), error) ||
+  if ((initial && !trainer.setInitialModel (*initial, error)) || !trainer.setShapes (std::move (training), error) ||
       (processes.getSize () > 1 &&
        !trainer.setDataParallel (processes.getRank (), processes.getSize (), processes.getReducer (), error))) {
     print_error ("%s\n", error.c_str ());

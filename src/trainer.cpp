@@ -141,6 +141,27 @@ Trainer::setShapes (std::vector<TrainingShape> shapes, std::string& error)
 }
 
 bool
+Trainer::setInitialModel (const EmbeddingModel& model, std::string& error)
+{
+  if (iteration_ > 0) {
+    error = "the initial model is set before the first iteration";
+    return false;
+  }
+  if (model.getNetwork ().getConfig () != model_.getNetwork ().getConfig ()) {
+    error = "the initial model's network (embedding size " + std::to_string (model.getEmbeddingSize ()) +
+            ") differs from this run's (embedding size " + std::to_string (model_.getEmbeddingSize ()) + ")";
+    return false;
+  }
+  if (!(model.getNormalization () == model_.getNormalization ())) {
+    error = "the initial model normalises its input otherwise than this run";
+    return false;
+  }
+  model_.getNetwork ().getParameters () = model.getNetwork ().getParameters ();
+  model_.getNetwork ().getBuffers () = model.getNetwork ().getBuffers ();
+  return true;
+}
+
+bool
 Trainer::step (LossValues& values, std::string& error)
 {
   if (shapes_.size () < 2) {

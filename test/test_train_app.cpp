@@ -129,7 +129,8 @@ TEST_F (TrainAppTest, TheDataUnitChangesNeitherTheLossesNorTheModelScale)
   for (std::size_t i = 0; i < metres.size (); ++i)
     EXPECT_NEAR (scaled[i], metres[i], 1e-3 * std::abs (metres[i])) << i;
   std::string error;
-  const auto a = pcl::symmatch::loadModel (path ("m.model"), error), b = pcl::symmatch::loadModel (path ("mm.model"), error);
+  const auto a = pcl::symmatch::loadModel (path ("m.model"), error),
+             b = pcl::symmatch::loadModel (path ("mm.model"), error);
   ASSERT_TRUE (a && b) << error;
   EXPECT_EQ (a->getNormalization ().target_rms, b->getNormalization ().target_rms);
 }
@@ -248,6 +249,12 @@ TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
   expectFailure (folder + "-iterations 2 -resume " + path ("c.model"), "cannot open");
   expectFailure (folder + "-iterations 2 -lr 0.002 -resume " + path ("b.model"), "other options");
   expectFailure (folder + "-iterations 2 -nn_loss likelihood -resume " + path ("b.model"), "other options");
+  // Fine-tuning starts from a model of the same architecture, and only a new run.
+  ASSERT_EQ (run (folder + "-iterations 1 -init " + path ("b.model") + " " + path ("f.model")).status, 0);
+  expectFailure (folder + "-iterations 2 -resume -init " + path ("f.model") + " " + path ("b.model"),
+                 "give one of them");
+  expectFailure (folder + "-k 4 -init " + path ("b.model") + " " + path ("d.model"), "embedding size 20");
+  expectFailure (folder + "-init " + path ("none.model") + " " + path ("d.model"), "none.model");
   expectFailure (folder + "-objective supervised " + path ("d.model"), "unknown objective 'supervised'");
   expectFailure (folder + "-nn_loss centroid " + path ("d.model"), "unknown nn_loss 'centroid'");
   expectFailure (folder + "-subsampling grid " + path ("d.model"), "unknown subsampling 'grid'");

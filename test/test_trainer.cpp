@@ -331,6 +331,36 @@ TEST_F (TrainerTest, ObjectivesThatNeedSymmetryRefuseShapesWithoutIt)
   EXPECT_FALSE (empty.step (values, error));
 }
 
+TEST_F (TrainerTest, AnInitialModelIsWhereTheRunStarts)
+{
+  const auto donor = trained (3, options_);
+  const PointNet<float>& trained_network = donor->getModel ().getNetwork ();
+  Trainer fine (options_, smallNetwork (), InputNormalization ());
+  std::string error;
+  ASSERT_TRUE (fine.setShapes (shapes (), error)) << error;
+  ASSERT_NE (fine.getModel ().getNetwork ().getParameters (), trained_network.getParameters ());
+  ASSERT_TRUE (fine.setInitialModel (donor->getModel (), error)) << error;
+  EXPECT_EQ (fine.getModel ().getNetwork ().getParameters (), trained_network.getParameters ());
+  EXPECT_EQ (fine.getModel ().getNetwork ().getBuffers (), trained_network.getBuffers ());
+  LossValues values;
+  ASSERT_TRUE (fine.step (values, error)) << error;
+  EXPECT_FALSE (fine.setInitialModel (donor->getModel (), error));
+  EXPECT_NE (error.find ("before the first iteration"), std::string::npos) << error;
+
+  PointNetConfig other = smallNetwork ();
+  other.embedding_size = 4;
+  Trainer narrow (options_, other, InputNormalization ());
+  const std::vector<float> before = narrow.getModel ().getNetwork ().getParameters ();
+  EXPECT_FALSE (narrow.setInitialModel (donor->getModel (), error));
+  EXPECT_NE (error.find ("embedding size 8"), std::string::npos) << error;
+  EXPECT_EQ (narrow.getModel ().getNetwork ().getParameters (), before);
+  InputNormalization scaled;
+  scaled.target_rms = 0.5f;
+  Trainer rescaled (options_, smallNetwork (), scaled);
+  EXPECT_FALSE (rescaled.setInitialModel (donor->getModel (), error));
+  EXPECT_NE (error.find ("normalises its input"), std::string::npos) << error;
+}
+
 TEST (TrainerOptions, BadValuesAreRefused)
 {
   std::string error;

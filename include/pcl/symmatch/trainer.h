@@ -80,6 +80,13 @@ public:
   bool
   setDataParallel (int rank, int size, BatchReducer<float> reduce, std::string& error);
 
+  /** \brief Starts the run from a trained model's weights (parameters and batch-norm running
+   * statistics) instead of a random initialisation: fine-tuning. Refused after the first
+   * iteration, and for a model of another architecture or input normalisation.
+   */
+  bool
+  setInitialModel (const EmbeddingModel& model, std::string& error);
+
   /** \brief One iteration; values gets the batch's losses. */
   bool
   step (LossValues& values, std::string& error);
