@@ -201,6 +201,7 @@ TEST_F (BadInputSweep, ModelFiles)
     expectRefused (MATCH_APP, "-model " + path + outputs + shapes, name);
     expectRefused (SYMMETRY_APP, "-model " + path + outputs + " " + input ("good.ply"), name);
     expectRefused (EVAL_APP, "-model " + path + evaluation, name);
+    expectRefused (TRAIN_APP, "-init " + path + " " + output ("t.model"), name);
   }
   const std::string k8 = "-model " + input ("k8.model");
   expectRefused (MATCH_APP, k8 + outputs + shapes, "20-dimensional");
