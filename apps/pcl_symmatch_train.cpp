@@ -412,6 +412,9 @@ main (int argc, char** argv)
   LossValues sum;
   int summed = 0;
   double step_seconds = 0.0;  // in this process, steps alone
+  // A process's first step also allocates the step's buffers; the others are what the
+  // numeric core's benchmark predicts (it, too, times the steps after a first one).
+  double first_step_seconds = 0.0;
   bool out_of_time = false, stopped = false;
   while (trainer.getIteration () < std::uint64_t (iterations) && !stopped && !out_of_time) {
     LossValues values;
@@ -420,7 +423,10 @@ main (int argc, char** argv)
       print_error ("%s\n", error.c_str ());
       return processes.fail ();
     }
-    step_seconds += std::chrono::duration<double> (std::chrono::steady_clock::now () - step_start).count ();
+    const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - step_start).count ();
+    if (trainer.getIteration () == first + 1)
+      first_step_seconds = seconds;
+    step_seconds += seconds;
     sum.total += values.total;
     sum.nn += values.nn;
     sum.regularizer += values.regularizer;
@@ -450,10 +456,16 @@ main (int argc, char** argv)
   if (!writeBest ())
     return 1;
   const std::uint64_t done = trainer.getIteration () - first;
-  if (done > 0)
-    print_info ("%llu iterations in %.0f s: %.3f s each, the steps alone %.3f s (%.1f GFLOP/s)\n",
+  if (done > 0) {
+    char after_first[64] = "";
+    if (done > 1)
+      std::snprintf (after_first, sizeof after_first, "; after the first step %.3f s",
+                     (step_seconds - first_step_seconds) / double (done - 1));
+    print_info ("%llu iterations in %.0f s: %.3f s each, the steps alone %.3f s (%.1f GFLOP/s)%s\n",
                 (unsigned long long)done, elapsed () - seconds_before, (elapsed () - seconds_before) / double (done),
-                step_seconds / double (done), trainer.getStepFlops () * double (done) / step_seconds * 1e-9);
+                step_seconds / double (done), trainer.getStepFlops () * double (done) / step_seconds * 1e-9,
+                after_first);
+  }
   print_info ("best validation error %.4f (x100: %.2f) at iteration %llu; wrote %s\n", trainer.getBestError (),
               100.0 * trainer.getBestError (), (unsigned long long)trainer.getBestIteration (), output.c_str ());
   if (stopped) {

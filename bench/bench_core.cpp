@@ -2,7 +2,7 @@
 // drawing of a training batch, and the large float matrix product they are measured against,
 // all in one process.
 //
-//   build/bench/bench_core --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/bench/bench_core --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //
 // The steps train on batches drawn from a synthetic figure as the training app draws them from
 // a dataset, so that a training run's iteration takes BM_DrawBatch plus its objective's step.
@@ -213,8 +213,10 @@ BENCHMARK (BM_Inference)
     ->Unit (benchmark::kMillisecond)
     ->UseRealTime ();
 BENCHMARK (BM_DrawBatch)->Unit (benchmark::kMillisecond)->UseRealTime ();
-BENCHMARK (BM_SupervisedStep)->Unit (benchmark::kMillisecond)->UseRealTime ();
-BENCHMARK (BM_UnsupervisedStep)->Unit (benchmark::kMillisecond)->UseRealTime ();
+// Left to itself the library would time one step per repetition; this machine's speed drifts
+// over minutes, so a repetition averages 10 steps, as a training run's figure averages many.
+BENCHMARK (BM_SupervisedStep)->Unit (benchmark::kMillisecond)->UseRealTime ()->Iterations (10);
+BENCHMARK (BM_UnsupervisedStep)->Unit (benchmark::kMillisecond)->UseRealTime ()->Iterations (10);
 
 int
 main (int argc, char** argv)

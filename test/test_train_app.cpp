@@ -94,6 +94,9 @@ TEST_F (TrainAppTest, TrainsAndWritesModelLogPlotsAndCheckpoint)
     iterations.push_back (line.substr (0, line.find (',')));
   EXPECT_EQ (iterations, (std::vector<std::string>{"iteration", "2", "3", "4", "6"}));
   EXPECT_NE (result.output.find ("best validation error"), std::string::npos) << result.output;
+  // The speed line gives the steps after the first apart, the figure the benchmark predicts.
+  EXPECT_NE (result.output.find ("6 iterations in"), std::string::npos) << result.output;
+  EXPECT_NE (result.output.find ("; after the first step "), std::string::npos) << result.output;
 }
 
 /** \brief The loss, L_NN and regulariser columns of a log's rows. */
