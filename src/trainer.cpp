@@ -45,6 +45,14 @@ shapesKey (const std::vector<TrainingShape>& shapes)
   return key;
 }
 
+/** \brief A model's weights, its parameters and batch-norm running statistics, into another's. */
+void
+copyWeights (const EmbeddingModel& from, EmbeddingModel& to)
+{
+  to.getNetwork ().getParameters () = from.getNetwork ().getParameters ();
+  to.getNetwork ().getBuffers () = from.getNetwork ().getBuffers ();
+}
+
 }  // namespace
 
 std::string
@@ -156,8 +164,7 @@ Trainer::setInitialModel (const EmbeddingModel& model, std::string& error)
     error = "the initial model normalises its input otherwise than this run";
     return false;
   }
-  model_.getNetwork ().getParameters () = model.getNetwork ().getParameters ();
-  model_.getNetwork ().getBuffers () = model.getNetwork ().getBuffers ();
+  copyWeights (model, model_);
   return true;
 }
 
@@ -306,8 +313,7 @@ Trainer::deserializeState (const std::string& bytes, std::string& error)
     error = "the optimiser state is damaged (non-finite moments, a negative second moment or a NaN error)";
     return false;
   }
-  model_.getNetwork ().getParameters () = model->getNetwork ().getParameters ();
-  model_.getNetwork ().getBuffers () = model->getNetwork ().getBuffers ();
+  copyWeights (*model, model_);
   adam_.setStep (adam_step);
   adam_.getFirstMoment () = std::move (first);
   adam_.getSecondMoment () = std::move (second);
