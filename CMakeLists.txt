@@ -39,39 +39,9 @@ if(NOT SPECTRA_INCLUDE_DIR)
   message(FATAL_ERROR "Spectra not found (Debian: libspectra-dev; scripts/install_deps.sh installs it)")
 endif()
 
-# The dense matrix products, built for this CPU in a library of their own that exports
-# raw-pointer entry points only (include/pcl/symmatch/gemm.h says why).
-add_library(pcl_symmatch_kernels SHARED src/kernels/gemm.cpp)
-target_include_directories(pcl_symmatch_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pcl_symmatch_kernels PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
-set_target_properties(pcl_symmatch_kernels PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-if(SYMMATCH_NATIVE)
-  target_compile_options(pcl_symmatch_kernels PRIVATE -march=native)
-endif()
-# GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics headers.
-target_compile_options(pcl_symmatch_kernels PRIVATE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
-
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-file(GLOB SYMMATCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(pcl_symmatch SHARED ${SYMMATCH_SOURCES})
-add_library(pcl_symmatch::pcl_symmatch ALIAS pcl_symmatch)
-target_include_directories(pcl_symmatch PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-# Public: the templates in impl/*.hpp call the kernels directly.
-target_link_libraries(pcl_symmatch PUBLIC pcl_symmatch_kernels ${PCL_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX)
-target_include_directories(pcl_symmatch SYSTEM PRIVATE ${SPECTRA_INCLUDE_DIR})
-target_compile_options(pcl_symmatch PRIVATE -Wall -Wextra)
-# Eigen's layout of baseline x86-64 and Debian's PCL, for the library and every program that
-# links it, whatever their -march (include/pcl/symmatch/eigen_abi.h). A sanitized build keeps
-# Eigen's own allocator, which does not trust the sanitizer's malloc, on both sides.
-target_compile_definitions(pcl_symmatch PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
-if(NOT SYMMATCH_SANITIZE AND NOT SYMMATCH_FUZZ)
-  target_compile_definitions(pcl_symmatch PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
-endif()
 # The models the apps use by default, one for matching and one for symmetry maps
 # (models/README.md says which data trained them).
 set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup_likelihood.model)
@@ -87,16 +57,9 @@ function(symmatch_install_model source name from_libdir_var)
 endfunction()
 symmatch_install_model(${SYMMATCH_DEFAULT_MODEL} default.model SYMMATCH_MODEL_FROM_LIBDIR)
 symmatch_install_model(${SYMMATCH_SYMMETRY_MODEL} symmetry.model SYMMATCH_SYMMETRY_MODEL_FROM_LIBDIR)
-set_property(SOURCE src/default_model.cpp PROPERTY COMPILE_DEFINITIONS
-  SYMMATCH_MODEL_FROM_LIBDIR=\"${SYMMATCH_MODEL_FROM_LIBDIR}\"
-  SYMMATCH_SOURCE_MODEL=\"${SYMMATCH_DEFAULT_MODEL}\"
-  SYMMATCH_SYMMETRY_MODEL_FROM_LIBDIR=\"${SYMMATCH_SYMMETRY_MODEL_FROM_LIBDIR}\"
-  SYMMATCH_SOURCE_SYMMETRY_MODEL=\"${SYMMATCH_SYMMETRY_MODEL}\")
-target_compile_features(pcl_symmatch PUBLIC cxx_std_17)
-# $ORIGIN: the installed library finds its kernels library beside it, wherever the prefix is.
-set_target_properties(pcl_symmatch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-  INSTALL_RPATH "$ORIGIN")
 
+# The libraries: src/CMakeLists.txt lists their sources, folder by folder (doc/architecture.md).
+add_subdirectory(src)
 
 install(TARGETS pcl_symmatch pcl_symmatch_kernels EXPORT pcl_symmatchTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,9 +1,14 @@
-# Every apps/*.cpp is one command-line program, installed beside the library.
-file(GLOB SYMMATCH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-foreach(source ${SYMMATCH_APP_SOURCES})
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE pcl_symmatch)
+# What the programs share (support/): argument checking, options, progress and outputs.
+add_library(pcl_symmatch_programs STATIC support/command_line.cpp)
+target_include_directories(pcl_symmatch_programs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pcl_symmatch_programs PUBLIC pcl_symmatch_internal)
+
+# The command-line programs, installed beside the library.
+set(SYMMATCH_PROGRAMS pcl_symmatch_match pcl_symmatch_symmetry pcl_symmatch_figure pcl_symmatch_eval
+  pcl_symmatch_train pcl_symmatch_train_synthetic)
+foreach(name ${SYMMATCH_PROGRAMS})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE pcl_symmatch_programs)
   set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

@@ -1,15 +1,15 @@
 // Evaluates shape matching or self-symmetry on a benchmark: every test pair (or shape), one
 // or more methods, mean area-normalised geodesic error, accuracy curves (doc/evaluation.md).
-#include "point_descriptors.h"
-#include "program_support.h"
-#include "progress_bar.h"
+#include "support/point_descriptors.h"
+#include "support/program_support.h"
+#include "support/progress_bar.h"
 
-#include <pcl/symmatch/dataset.h>
-#include <pcl/symmatch/geodesic_error.h>
-#include <pcl/symmatch/laplace_beltrami.h>
-#include <pcl/symmatch/nearest_rows.h>
-#include <pcl/symmatch/svg_plot.h>
-#include <pcl/symmatch/zoomout.h>
+#include <pcl/symmatch/data/dataset.h>
+#include <pcl/symmatch/evaluation/geodesic_error.h>
+#include <pcl/symmatch/geometry/laplace_beltrami.h>
+#include <pcl/symmatch/matching/nearest_rows.h>
+#include <pcl/symmatch/matching/zoomout.h>
+#include <pcl/symmatch/visualization/svg_plot.h>
 
 #include <omp.h>
 

@@ -1,8 +1,8 @@
 // Writes a synthetic articulated figure in a pose: example input whose ground truth is known.
 // Two figures written with the same -seed and -points correspond point for point.
-#include "program_support.h"
+#include "support/program_support.h"
 
-#include <pcl/symmatch/synthetic_figure.h>
+#include <pcl/symmatch/data/synthetic_figure.h>
 
 using namespace pcl::console;
 using namespace pcl::symmatch;

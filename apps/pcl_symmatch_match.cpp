@@ -1,6 +1,6 @@
 // Matches two shapes with the learned embedding: each source point gets its nearest target
 // point in descriptor space.
-#include "program_support.h"
+#include "support/program_support.h"
 
 #include <pcl/symmatch/embedding_correspondence_estimation.h>
 

@@ -1,5 +1,5 @@
 // Finds a shape's left/right self-map with the learned embedding.
-#include "program_support.h"
+#include "support/program_support.h"
 
 #include <pcl/symmatch/symmetry_estimation.h>
 

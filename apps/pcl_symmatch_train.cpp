@@ -1,14 +1,14 @@
 // Trains the embedding network on a benchmark's training shapes (or your own), with
 // validation, the best model kept, checkpoints and exact resume (doc/training.md).
-#include "processes.h"
-#include "program_support.h"
-#include "progress_bar.h"
+#include "support/processes.h"
+#include "support/program_support.h"
+#include "support/progress_bar.h"
 
-#include <pcl/symmatch/checkpoint.h>
 #include <pcl/symmatch/model_file.h>
-#include <pcl/symmatch/svg_plot.h>
-#include <pcl/symmatch/trainer.h>
-#include <pcl/symmatch/validation.h>
+#include <pcl/symmatch/training/checkpoint.h>
+#include <pcl/symmatch/training/trainer.h>
+#include <pcl/symmatch/training/validation.h>
+#include <pcl/symmatch/visualization/svg_plot.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

@@ -1,12 +1,13 @@
 // Trains an embedding model on synthetic articulated figures (SyntheticFigure) in random
 // poses: the model installed by default until one trained on real shapes replaces it.
-#include "program_support.h"
+#include "support/program_support.h"
 
-#include <pcl/symmatch/command_line.h>
+#include "common/random.h"
+#include "support/command_line.h"
+#include <pcl/symmatch/data/synthetic_figure.h>
 #include <pcl/symmatch/embedding_model.h>
 #include <pcl/symmatch/model_file.h>
-#include <pcl/symmatch/synthetic_figure.h>
-#include <pcl/symmatch/training_step.h>
+#include <pcl/symmatch/training/training_step.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

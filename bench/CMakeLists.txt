@@ -1,8 +1,8 @@
 find_package(benchmark REQUIRED)
 foreach(name bench_core bench_pcl bench_eval)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE pcl_symmatch benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE pcl_symmatch_internal benchmark::benchmark)
 endforeach()
 # Not a Google Benchmark: peak memory is per process, one measurement per run.
 add_executable(bench_memory bench_memory.cpp)
-target_link_libraries(bench_memory PRIVATE pcl_symmatch)
+target_link_libraries(bench_memory PRIVATE pcl_symmatch_internal)

@@ -8,12 +8,13 @@
 // a dataset, so that a training run's iteration takes BM_DrawBatch plus its objective's step.
 // Each benchmark but BM_DrawBatch reports GFLOP/s (counted matrix-product flops per second)
 // and vs_gemm, its rate as a fraction of the 2000^3 float product's rate measured at start-up.
+#include "common/random.h"
+#include "kernels/gemm.h"
+#include <pcl/symmatch/data/synthetic_figure.h>
 #include <pcl/symmatch/embedding_model.h>
-#include <pcl/symmatch/gemm.h>
-#include <pcl/symmatch/synthetic_figure.h>
-#include <pcl/symmatch/training_pair_sampler.h>
-#include <pcl/symmatch/training_shape.h>
-#include <pcl/symmatch/training_step.h>
+#include <pcl/symmatch/training/training_pair_sampler.h>
+#include <pcl/symmatch/training/training_shape.h>
+#include <pcl/symmatch/training/training_step.h>
 
 #include <benchmark/benchmark.h>
 

@@ -2,10 +2,10 @@
 // bases and ZoomOut.
 //
 //   build/bench/bench_eval --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
-#include <pcl/symmatch/geodesic_distance.h>
-#include <pcl/symmatch/laplace_beltrami.h>
-#include <pcl/symmatch/random.h>
-#include <pcl/symmatch/zoomout.h>
+#include "common/random.h"
+#include <pcl/symmatch/geometry/geodesic_distance.h>
+#include <pcl/symmatch/geometry/laplace_beltrami.h>
+#include <pcl/symmatch/matching/zoomout.h>
 
 #include <benchmark/benchmark.h>
 

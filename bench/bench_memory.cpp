@@ -2,10 +2,10 @@
 // one million) embedded by pcl::EmbeddingEstimation with the default model. Peak resident
 // memory is per process, so compare chunk sizes in separate runs:
 //   bench_memory [points] [chunk (default: the network's)] [threads (default: all)]
+#include <pcl/symmatch/data/synthetic_figure.h>
 #include <pcl/symmatch/default_model.h>
 #include <pcl/symmatch/embedding_estimation.h>
 #include <pcl/symmatch/model_file.h>
-#include <pcl/symmatch/synthetic_figure.h>
 
 #include <chrono>
 #include <cstdio>

@@ -1,9 +1,9 @@
 // The learned descriptor next to PCL's own on one 5000-point cloud, and descriptor matching.
 //
 //   build/bench/bench_pcl --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+#include <pcl/symmatch/data/synthetic_figure.h>
 #include <pcl/symmatch/embedding_estimation.h>
 #include <pcl/symmatch/point_types.h>
-#include <pcl/symmatch/synthetic_figure.h>
 
 #include <pcl/common/common.h>
 #include <pcl/features/fpfh_omp.h>

@@ -11,7 +11,7 @@ function(symmatch_fuzz_target name source)
   else()
     add_executable(fuzz_${name} ${source} replay_main.cpp)
   endif()
-  target_link_libraries(fuzz_${name} PRIVATE pcl_symmatch)
+  target_link_libraries(fuzz_${name} PRIVATE pcl_symmatch_internal)
   target_compile_definitions(fuzz_${name} PRIVATE ${ARGN})
 endfunction()
 
@@ -23,7 +23,7 @@ foreach(format pcd ply obj off)
 endforeach()
 
 add_executable(fuzz_make_corpus make_corpus.cpp)
-target_link_libraries(fuzz_make_corpus PRIVATE pcl_symmatch)
+target_link_libraries(fuzz_make_corpus PRIVATE pcl_symmatch_internal)
 
 if(SYMMATCH_BUILD_TESTS AND NOT SYMMATCH_FUZZ)
   set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)

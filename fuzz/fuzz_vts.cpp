@@ -1,7 +1,7 @@
 // Fuzz target: a dataset's ground-truth rows (corres/<shape>.vts, read as loadDatasetShape
 // reads them, with loadIndexMap, the reader of the programs' -truth maps too), for a fixed
 // small mesh.
-#include <pcl/symmatch/dataset.h>
+#include <pcl/symmatch/data/dataset.h>
 
 #include "fuzz_input.h"
 

@@ -2,8 +2,8 @@
 // A training run small enough to create per fuzz input: the checkpoint target restores
 // states into it, and make_corpus writes its states as seeds.
 
-#include <pcl/symmatch/synthetic_figure.h>
-#include <pcl/symmatch/trainer.h>
+#include <pcl/symmatch/data/synthetic_figure.h>
+#include <pcl/symmatch/training/trainer.h>
 
 #include <memory>
 #include <numeric>

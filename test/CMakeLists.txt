@@ -7,12 +7,30 @@ set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_gemm test_s
   test_layers test_losses test_soft_map test_point_net test_training_step test_trainer test_embedding_model
   test_embedding_estimation test_embedding_correspondence_estimation)
 
-# Every test/test_*.cpp is one gtest suite, linked against the library.
-file(GLOB SYMMATCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(source ${SYMMATCH_TEST_SOURCES})
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE pcl_symmatch GTest::gtest GTest::gtest_main)
+# One gtest suite per file, folder by folder as src/ is laid out (test/<layer>/test_<name>.cpp);
+# apps/ holds the suites of the programs. Each links the library and what support/ (the
+# suites' helpers) and the private headers need.
+set(SYMMATCH_TEST_SUITES
+  common/test_checksum kernels/test_gemm
+  nn/test_layers nn/test_soft_map nn/test_losses nn/test_point_net
+  model/test_embedding_model model/test_model_file
+  features/test_point_types features/test_embedding_estimation features/test_embedding_correspondence_estimation
+  io/test_shape_io
+  geometry/test_geodesic_distance geometry/test_laplace_beltrami
+  matching/test_nearest_rows matching/test_zoomout
+  data/test_dataset data/test_synthetic_figure
+  visualization/test_svg_plot
+  evaluation/test_geodesic_error evaluation/test_map_error
+  training/test_augmentation training/test_training_shape training/test_training_pair_sampler
+  training/test_training_step training/test_trainer
+  apps/test_command_line apps/test_apps apps/test_eval_app apps/test_train_app apps/test_bad_input_sweep)
+foreach(suite ${SYMMATCH_TEST_SUITES})
+  get_filename_component(name ${suite} NAME)
+  add_executable(${name} ${suite}.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # The real benchmark data, read in place when it is there (support/benchmark_data.h).
+  target_compile_definitions(${name} PRIVATE SYMMATCH_TEST_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
+  target_link_libraries(${name} PRIVATE pcl_symmatch_internal GTest::gtest GTest::gtest_main)
   set(labels "")
   if(name IN_LIST SYMMATCH_SANITIZE_CI_SUITES)
     set(labels sanitize_ci)
@@ -20,6 +38,8 @@ foreach(source ${SYMMATCH_TEST_SOURCES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600 LABELS "${labels}")
 endforeach()
+# The programs' own library (apps/support/).
+target_link_libraries(test_command_line PRIVATE pcl_symmatch_programs)
 
 # Downstream test: install the package and build a consumer with find_package(pcl_symmatch),
 # for the build machine's CPU: the package must keep Eigen's layout the library's even then.
@@ -35,11 +55,9 @@ set_tests_properties(downstream_find_package PROPERTIES
   REQUIRED_FILES $<TARGET_FILE:pcl_symmatch> TIMEOUT 600)
 
 # Every public header that brings in Eigen refuses a compile whose Eigen layout differs from
-# the library's (include/pcl/symmatch/eigen_abi.h). gemm.h is the kernels library's own
-# interface, compiled for the build machine's CPU by design: raw pointers only.
-file(GLOB SYMMATCH_PUBLIC_HEADERS RELATIVE ${CMAKE_SOURCE_DIR}/include CONFIGURE_DEPENDS
+# the library's (include/pcl/symmatch/eigen_abi.h): all of them, being all that is installed.
+file(GLOB_RECURSE SYMMATCH_PUBLIC_HEADERS RELATIVE ${CMAKE_SOURCE_DIR}/include CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/include/pcl/symmatch/*.h)
-list(REMOVE_ITEM SYMMATCH_PUBLIC_HEADERS pcl/symmatch/gemm.h)
 add_test(NAME eigen_abi_guard
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eigen_abi_guard.sh ${CMAKE_CXX_COMPILER}
           "${CMAKE_SOURCE_DIR}/include;${PCL_INCLUDE_DIRS};${EIGEN3_INCLUDE_DIRS}" ${SYMMATCH_PUBLIC_HEADERS})
@@ -74,13 +92,8 @@ target_compile_definitions(test_apps PRIVATE
   FIGURE_APP="$<TARGET_FILE:pcl_symmatch_figure>")
 add_dependencies(test_apps pcl_symmatch_match pcl_symmatch_symmetry pcl_symmatch_figure)
 
-# test_dataset reads the real benchmark data (read-only, never copied) when it is there.
-target_compile_definitions(test_dataset PRIVATE SYMMATCH_TEST_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
-
 # test_eval_app runs the evaluation on datasets it writes, and on the benchmark when present.
-target_compile_definitions(test_eval_app PRIVATE
-  EVAL_APP="$<TARGET_FILE:pcl_symmatch_eval>"
-  SYMMATCH_TEST_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
+target_compile_definitions(test_eval_app PRIVATE EVAL_APP="$<TARGET_FILE:pcl_symmatch_eval>")
 add_dependencies(test_eval_app pcl_symmatch_eval)
 
 # test_train_app runs the training program on datasets it writes.

@@ -1,6 +1,6 @@
 // Built into pcl_symmatch_kernels, possibly with -march=native: only raw pointers cross
 // this file's boundary (see gemm.h).
-#include <pcl/symmatch/gemm.h>
+#include "kernels/gemm.h"
 
 #include <Eigen/Core>
 

@@ -1,7 +1,7 @@
 #pragma once
 
-#include <pcl/symmatch/input_normalization.h>
-#include <pcl/symmatch/point_net.h>
+#include <pcl/symmatch/nn/input_normalization.h>
+#include <pcl/symmatch/nn/point_net.h>
 
 #include <memory>
 

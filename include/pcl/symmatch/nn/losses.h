@@ -1,0 +1,67 @@
+#pragma once
+
+#include <pcl/symmatch/nn/layers.h>
+
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief Nearest-neighbour loss of one pair: L_NN = sum_i |(S P_Y)[i] - P_Y[map_xy[i]]|^2,
+ * where S (n_X x n_Y) is the soft map X -> Y and map_xy the ground-truth map as indices of Y.
+ * When ds is given, adds weight * dL/dS to it. Returns NaN (PCL_ERROR) if sizes disagree.
+ */
+template <typename Scalar>
+Scalar
+nnLoss (const RowMatrixT<Scalar>& s, const MatrixT<Scalar>& points_y, const std::vector<int>& map_xy,
+        RowMatrixT<Scalar>* ds = nullptr, Scalar weight = Scalar (1));
+
+/** \brief Likelihood loss of one pair: L = -sum_i log S[i, map_xy[i]], each row of the soft
+ * map S (n_X x n_Y) scored by the weight it puts on its ground-truth point. L_NN scores a
+ * row by the mean of its positions, which a blurred row can get right while its largest
+ * weight, the point a nearest-neighbour search returns, is elsewhere; this loss scores the
+ * weight itself. When ds is given, adds weight * dL/dS to it (non-zero only at the
+ * ground-truth entries). Returns NaN (PCL_ERROR) if sizes disagree.
+ */
+template <typename Scalar>
+Scalar
+likelihoodLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& map_xy, RowMatrixT<Scalar>* ds = nullptr,
+                Scalar weight = Scalar (1));
+
+/** \brief Supervised commutativity loss of one pair: |T_X S - S T_Y|_F (not squared), with the
+ * ground-truth symmetry maps as indices (sym_x[i]: the point of X symmetric to point i), so
+ * both products are gathers and scatters of S: O(n^2). Any index maps are allowed, not only
+ * permutations. When ds is given, adds weight * dL/dS (zero where the loss is zero).
+ * Returns NaN (PCL_ERROR) if sizes disagree.
+ */
+template <typename Scalar>
+Scalar
+commSupLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& sym_x, const std::vector<int>& sym_y,
+             RowMatrixT<Scalar>* ds = nullptr, Scalar weight = Scalar (1), int threads = 1);
+
+/** \brief Gradient slots of commUnsLoss; each is added to. */
+template <typename Scalar>
+struct CommUnsGrad
+{
+  RowMatrixT<Scalar>& s_xfx_rows;
+  RowMatrixT<Scalar>& s_xy;
+  RowMatrixT<Scalar>& s_yyf;
+};
+
+/** \brief Unsupervised commutativity loss of one pair, |A|_F with A = S_XfX S_XY - S_XY S_YYf,
+ * estimated from a subset R of the rows of A.
+ *
+ * rows lists R (distinct indices of X); s_xfx_rows holds the rows R of S_XfX (|R| x n_X).
+ * The value returned is sqrt((n_X / |R|) |A_R|^2): for R drawn uniformly without replacement
+ * its square is an unbiased estimate of |A|_F^2 (expectation factor exactly 1), and with R = all
+ * rows it is the exact loss. Cost 6 |R| n^2 multiply-adds with the gradient instead of 6 n^3.
+ * Returns NaN (PCL_ERROR) if sizes disagree.
+ */
+template <typename Scalar>
+Scalar
+commUnsLoss (const RowMatrixT<Scalar>& s_xfx_rows, const std::vector<int>& rows, const RowMatrixT<Scalar>& s_xy,
+             const RowMatrixT<Scalar>& s_yyf, CommUnsGrad<Scalar>* grad = nullptr, Scalar weight = Scalar (1),
+             int threads = 1);
+
+}  // namespace symmatch
+}  // namespace pcl

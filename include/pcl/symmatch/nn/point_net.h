@@ -1,0 +1,255 @@
+#pragma once
+
+#include <pcl/symmatch/nn/layers.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief Architecture of the embedding PointNet; stored with every model.
+ *
+ * Per-point MLP (3 -> point_widths), max-pool over the points of each cloud, global MLP
+ * (-> global_widths), the global vector concatenated to every point's last per-point
+ * feature, per-point head (-> head_widths), a last linear layer to embedding_size and
+ * per-point L2 normalisation. Every hidden layer is linear + batch norm + ReLU.
+ */
+struct PointNetConfig
+{
+  std::vector<int> point_widths{64, 64, 64, 128, 1024};
+  std::vector<int> global_widths{256, 256};
+  std::vector<int> head_widths{512, 256, 256};
+  int embedding_size = 20;
+
+  /** \brief True when every width is in [1, 65536] and neither the per-point MLP nor the
+   * head is empty (the global MLP may be); else fills reason with a one-line explanation.
+   */
+  bool
+  isValid (std::string& reason) const;
+
+  bool
+  operator== (const PointNetConfig& other) const;
+  bool
+  operator!= (const PointNetConfig& other) const
+  {
+    return !(*this == other);
+  }
+};
+
+/** \brief The embedding network: one implementation for inference and training.
+ *
+ * Activations are points x channels matrices; a batch of clouds is the row-wise stack of
+ * its clouds, delimited by offsets (B + 1 entries, offsets[0] = 0, offsets[B] = rows).
+ * Parameters and their gradients are flat vectors (for the optimiser and the model
+ * file); the layout is fixed by the config: for every layer in order (per-point, global,
+ * head, output) the weight (out x in, row-major), the bias, and for hidden layers the
+ * batch-norm scale and shift. Batch-norm running means and variances live in a separate
+ * buffer vector, two per hidden layer.
+ */
+template <typename Scalar>
+class PointNet
+{
+public:
+  using Ptr = std::shared_ptr<PointNet<Scalar>>;
+  using ConstPtr = std::shared_ptr<const PointNet<Scalar>>;
+  using Matrix = MatrixT<Scalar>;
+
+  /** \brief Everything a training forward pass keeps for the backward pass. */
+  struct Tape
+  {
+    std::vector<int> offsets;
+    Matrix points;
+    std::vector<BatchNormCache<Scalar>> point_layers, global_layers, head_layers;
+    Eigen::MatrixXi argmax;  // clouds x last point width: the point that won the max-pool
+    Matrix pooled;           // clouds x last point width
+    Matrix raw;              // points x embedding_size, before L2 normalisation
+    Matrix embedding;        // points x embedding_size
+  };
+
+  explicit PointNet (const PointNetConfig& config = PointNetConfig ());
+
+  const PointNetConfig&
+  getConfig () const
+  {
+    return config_;
+  }
+
+  /** \brief PyTorch's default initialisation: weights and biases U(-1/sqrt(fan_in),
+   * 1/sqrt(fan_in)), batch-norm scale 1, shift 0, running mean 0 and variance 1.
+   */
+  void
+  initialize (std::uint64_t seed);
+
+  std::vector<Scalar>&
+  getParameters ()
+  {
+    return parameters_;
+  }
+  const std::vector<Scalar>&
+  getParameters () const
+  {
+    return parameters_;
+  }
+  std::vector<Scalar>&
+  getGradients ()
+  {
+    return gradients_;
+  }
+  const std::vector<Scalar>&
+  getGradients () const
+  {
+    return gradients_;
+  }
+  std::vector<Scalar>&
+  getBuffers ()
+  {
+    return buffers_;
+  }
+  const std::vector<Scalar>&
+  getBuffers () const
+  {
+    return buffers_;
+  }
+
+  void
+  zeroGradients ();
+
+  /** \brief Threads used by the matrix products and the element-wise passes (>= 1). The
+   * result is bit-identical for a given thread count.
+   */
+  void
+  setNumberOfThreads (int threads)
+  {
+    threads_ = threads < 1 ? 1 : threads;
+  }
+  int
+  getNumberOfThreads () const
+  {
+    return threads_;
+  }
+
+  /** \brief Data-parallel training: each process runs forward and backward on its part of
+   * the batch, and reduce adds the batch-norm sums of all processes, so that every process
+   * normalises with the statistics of the whole batch, as one process with the whole batch
+   * would. Empty (the default): one process.
+   */
+  void
+  setBatchReducer (BatchReducer<Scalar> reduce)
+  {
+    reduce_ = std::move (reduce);
+  }
+
+  /** \brief Inference on one cloud (points x 3) with running batch-norm statistics, on the
+   * given number of threads; keeps no intermediate results. A cloud of more points than
+   * getInferenceChunk () is embedded in chunks of that many, so that memory beyond the input
+   * and the embedding stays at a chunk times the widest layer whatever the cloud's size (the
+   * result is the same). Returns false (PCL_ERROR) on an empty or non-finite cloud.
+   */
+  bool
+  embed (const Matrix& points, Matrix& embedding, int threads = 1) const;
+
+  /** \brief Points per chunk of embed (default 32768: a few hundred MB with the default
+   * widths); at least 1.
+   */
+  void
+  setInferenceChunk (std::size_t points)
+  {
+    inference_chunk_ = points < 1 ? 1 : points;
+  }
+  std::size_t
+  getInferenceChunk () const
+  {
+    return inference_chunk_;
+  }
+
+  /** \brief Training forward pass over a batch of clouds with batch statistics (over all
+   * points of the batch for per-point layers, over the clouds for global layers); updates
+   * the running statistics (momentum 0.1, unbiased variance, as PyTorch). Needs at least
+   * two clouds when there are global layers. Returns false (PCL_ERROR) on bad input.
+   */
+  bool
+  forward (const Matrix& points, const std::vector<int>& offsets, Tape& tape);
+
+  /** \brief Backward pass of the last forward: adds the parameter gradients of
+   * d_embedding (points x embedding_size) to getGradients(); when d_points is given it
+   * receives the gradient with respect to the input coordinates. Works in the tape's
+   * memory, so a tape serves one backward pass.
+   */
+  void
+  backward (Tape& tape, const Matrix& d_embedding, Matrix* d_points = nullptr);
+
+  /** \brief Floating-point operations of the matrix products of one forward pass. */
+  double
+  forwardFlops (std::size_t points, std::size_t clouds) const;
+
+  /** \brief Floating-point operations of the matrix products of one backward pass without
+   * the input gradient.
+   */
+  double
+  backwardFlops (std::size_t points, std::size_t clouds) const;
+
+private:
+  struct LayerSlots
+  {
+    int in, out;
+    std::size_t weight, bias, scale, shift;  // offsets into parameters_
+    std::size_t mean, var;                   // offsets into buffers_
+  };
+
+  LinearView<Scalar>
+  linear (const LayerSlots& slots) const;
+  LinearGrad<Scalar>
+  linearGrad (const LayerSlots& slots);
+  BatchNormView<Scalar>
+  batchNorm (const LayerSlots& slots) const;
+  BatchNormGrad<Scalar>
+  batchNormGrad (const LayerSlots& slots);
+  BatchNormStats<Scalar>
+  runningStats (const LayerSlots& slots);
+
+  /** \brief The one forward implementation: tape == nullptr is inference. */
+  void
+  run (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& embedding, int threads) const;
+
+  // The three parts of run, which embed also calls chunk by chunk. Without a tape, layers
+  // write into whichever of ping and pong their input is not.
+  static Matrix&
+  layerOutput (const Matrix* input, BatchNormCache<Scalar>* cache, Matrix& ping, Matrix& pong);
+  const Matrix*
+  activate (const LayerSlots& slots, Matrix& z, BatchNormCache<Scalar>* cache, int threads) const;
+  /** \brief The per-point MLP; the last per-point feature (in ping, pong or the tape). */
+  const Matrix&
+  pointLayers (const Matrix& points, Tape* tape, Matrix& ping, Matrix& pong, int threads) const;
+  /** \brief The global MLP on the pooled features (one row per cloud), times the first head
+   * layer's weights for the global part.
+   */
+  void
+  globalLayers (const Matrix& pooled, Tape* tape, Matrix& head_global, int threads) const;
+  /** \brief The head on [features | global] of the clouds of offsets, then the normalised
+   * output layer.
+   */
+  void
+  headLayers (const Matrix& features, const std::vector<int>& offsets, const Matrix& head_global, Tape* tape,
+              Matrix& ping, Matrix& pong, Matrix& embedding, int threads) const;
+
+  /** \brief Validates a batch; needs_batch_stats adds the training-mode size rules. */
+  bool
+  checkInput (const Matrix& points, const std::vector<int>& offsets, bool needs_batch_stats) const;
+
+  PointNetConfig config_;
+  std::vector<LayerSlots> point_slots_, global_slots_, head_slots_;
+  LayerSlots output_slots_;
+  std::vector<Scalar> parameters_, gradients_, buffers_;
+  int threads_ = 1;
+  std::size_t inference_chunk_ = std::size_t (1) << 15;
+  BatchReducer<Scalar> reduce_;
+};
+
+}  // namespace symmatch
+}  // namespace pcl

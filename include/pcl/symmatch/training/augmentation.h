@@ -1,0 +1,87 @@
+#pragma once
+
+#include <pcl/symmatch/eigen_abi.h>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief The library's seeded generator (internal; its streams are part of a run's state). */
+class Random;
+
+/** \brief How the points of a training cloud are drawn from a shape's vertices. */
+enum class Subsampling
+{
+  RANDOM,         //!< uniformly at random, without replacement
+  FARTHEST_POINT  //!< farthest point sampling, spread evenly (pcl::FarthestPointSampling)
+};
+
+/** \brief "random" or "farthest"; false (out unchanged) for another name. */
+bool
+parseSubsampling (const std::string& name, Subsampling& out);
+const char*
+subsamplingName (Subsampling s);
+
+/** \brief How training clouds are drawn and perturbed, so that the model learns to cope with
+ * what it meets at test time (noisy scans such as FAUST-N, stray points, unaligned bodies).
+ */
+struct AugmentationOptions
+{
+  Subsampling subsampling = Subsampling::RANDOM;
+  /** \brief Gaussian noise sigma per coordinate, as a fraction of the cloud's height (its y
+   * extent); FAUST-N is 0.0059.
+   */
+  double noise = 0.0;
+  /** \brief Fraction of the points replaced by uniform samples in the cloud's bounding box. */
+  double outliers = 0.0;
+  /** \brief Largest relative stretch of a random anisotropic scaling about the centroid: each
+   * axis is scaled by its own factor, log-uniform in [1 / (1 + scale), 1 + scale]. The model's
+   * input normalisation removes a common scale, so what this changes is the body's proportions
+   * (height against width and depth), the way one person differs from another.
+   */
+  double scale = 0.0;
+  /** \brief Largest |angle| (radians) of a random rotation about the up axis y, through the
+   * centroid.
+   */
+  double rotation = 0.0;
+  /** \brief Probability that a training cloud is its shape's mirror image (x -> -x of the
+   * normalised input, the library frame's left/right reflection, as the loss flips its clouds),
+   * its ground truth carried over by the shape's symmetry: a mirrored point takes the part of
+   * its symmetric vertex (makeTrainingPair). Without it the network may tell left from right
+   * by cues of the pose (which leg is in front) that the mirror image reverses, so the
+   * symmetry found through the mirror swaps whole limbs on asymmetric poses. Needs the shapes'
+   * symmetry ground truth.
+   */
+  double mirror = 0.0;
+};
+
+/** \brief False with a one-line reason unless noise >= 0, 0 <= outliers < 1, scale >= 0,
+ * rotation >= 0 and 0 <= mirror <= 1, all finite.
+ */
+bool
+checkAugmentation (const AugmentationOptions& options, std::string& error);
+
+/** \brief count indices of distinct points of cloud, drawn uniformly (ascending) or by
+ * pcl::FarthestPointSampling (in the order picked), from random alone: no global state, so
+ * samples are reproducible whatever other threads do. count >= the cloud's size gives all
+ * indices in order, count <= 0 none.
+ */
+std::vector<int>
+subsample (const pcl::PointCloud<pcl::PointXYZ>& cloud, int count, Subsampling method, Random& random);
+
+/** \brief Applies scaling (so that noise is relative to the scaled height and the axes
+ * scaled are the body's, before it turns), then noise, outliers and rotation, each only when
+ * its strength is non-zero (so a zero strength draws nothing from random), in place. Extents and centroid are
+ * those of the finite points; non-finite points stay as they are. Options that fail
+ * checkAugmentation leave the cloud unchanged.
+ */
+void
+augment (pcl::PointCloud<pcl::PointXYZ>& cloud, const AugmentationOptions& options, Random& random);
+
+}  // namespace symmatch
+}  // namespace pcl

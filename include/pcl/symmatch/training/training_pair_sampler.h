@@ -1,0 +1,40 @@
+#pragma once
+
+#include <pcl/symmatch/nn/input_normalization.h>
+#include <pcl/symmatch/training/augmentation.h>
+#include <pcl/symmatch/training/training_shape.h>
+#include <pcl/symmatch/training/training_step.h>
+
+#include <string>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief One training pair from two shapes of one dataset: points points subsampled from each
+ * (independently, with augmentation.subsampling), augmented, and normalised with normalization
+ * (each cloud on its own, as the model's input), with the ground truth among the sampled
+ * points:
+ *  - map_xy[k] = the sampled point of y nearest (3D, on y's clean vertices) to
+ *    correspondingVertex (x, y, sx[k]), sx[k] being the vertex sampled as point k of x;
+ *  - sym_x[k] = the sampled point of x nearest to x.symmetric_vertex[sx[k]] (sym_y likewise)
+ *    when with_symmetry, else left empty.
+ *
+ * With augmentation.mirror > 0 each cloud is, with that probability, the mirror image of its
+ * sample; in a mirrored x, sx[k] takes the part of x.symmetric_vertex[sx[k]] in map_xy, and in a
+ * mirrored y the image found is replaced by its symmetric vertex (the symmetry maps stay as
+ * they are: mirroring keeps symmetric points symmetric). Both shapes then need symmetric
+ * vertices, whatever with_symmetry says.
+ *
+ * Outliers keep the ground truth of the point they replaced. Draws from random in a fixed
+ * order: whether x, then y, is mirrored (only when augmentation.mirror > 0), x's sample, y's
+ * sample, x's augmentation, y's augmentation. Returns false with error set to a one-line reason
+ * (fewer vertices than points, symmetry asked but absent, shapes with different row counts,
+ * inconsistent or non-finite shapes, bad options); pair is then unchanged.
+ */
+bool
+makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, const AugmentationOptions& augmentation,
+                  const InputNormalization& normalization, bool with_symmetry, Random& random,
+                  TrainingPair<float>& pair, std::string& error);
+
+}  // namespace symmatch
+}  // namespace pcl

@@ -1,0 +1,66 @@
+#pragma once
+
+#include <pcl/symmatch/data/dataset.h>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief Length of each vertex's list in TrainingShape::neighbours. */
+constexpr int training_shape_neighbours = 16;
+
+/** \brief A dataset shape prepared for training: its vertices and, for every vertex, its place
+ * in the dataset's shared rows, so that any vertex (not only a row vertex) has a ground-truth
+ * partner on every other shape of the dataset and, with symmetry, on the shape itself.
+ */
+struct TrainingShape
+{
+  std::string name;
+  /** \brief The vertices in the library frame, as loadDatasetShape gives them. */
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  /** \brief Per vertex: the ground-truth row whose vertex is nearest to it (3D); its own row
+   * when the vertex is a row vertex; ties go to the lowest row.
+   */
+  std::vector<int> row_of_vertex;
+  /** \brief Per row: its vertex (DatasetShape::rows). */
+  std::vector<int> row_vertex;
+  /** \brief Per vertex: the vertex symmetric to it, symmetry_rows[row_of_vertex[v]]; empty
+   * when the shape has no symmetry rows.
+   */
+  std::vector<int> symmetric_vertex;
+  /** \brief Per vertex, the training_shape_neighbours other vertices nearest to it (3D),
+   * nearest first, ties to the lower index, -1 past the last when the shape has fewer;
+   * vertex v's start at entry v * training_shape_neighbours. makeTrainingPair looks for the
+   * sampled point nearest to a vertex among them first, and builds a kd-tree over the sample
+   * only when none of them is sampled or this is empty: a tree per cloud and step made the
+   * batch's preparation a few percent of a training step.
+   */
+  std::vector<int> neighbours;
+};
+
+/** \brief Fills out from shape: row_of_vertex by a kd-tree over the row vertices (the identity
+ * for same-order data), row_vertex = shape.rows, symmetric_vertex from shape.symmetry_rows,
+ * neighbours by a kd-tree over the vertices.
+ * Returns false with error set to a one-line reason (no vertices, a non-finite vertex, no rows,
+ * a row or symmetry row naming no vertex, symmetry rows of another length than the rows); out
+ * is then unchanged.
+ */
+bool
+makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& error);
+
+/** \brief The vertex of b corresponding to vertex v of a (two training shapes of one dataset;
+ * v must be a vertex of a).
+ */
+inline int
+correspondingVertex (const TrainingShape& a, const TrainingShape& b, int v)
+{
+  return b.row_vertex[a.row_of_vertex[v]];
+}
+
+}  // namespace symmatch
+}  // namespace pcl

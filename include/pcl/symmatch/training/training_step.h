@@ -1,0 +1,171 @@
+#pragma once
+
+#include <pcl/symmatch/nn/adam.h>
+#include <pcl/symmatch/nn/point_net.h>
+
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+class Random;  // the library's seeded generator (internal)
+
+/** \brief What a training step minimises (method.md, "Losses"). */
+enum class Objective
+{
+  NN,        //!< L_NN
+  NN_NNSYM,  //!< L_NN + gamma (L_NN(X -> Xf, T_sym_X) + L_NN(Y -> Yf, T_sym_Y)) / 2
+  SUP,       //!< L_NN + gamma L_comm_sup
+  UNSUP      //!< L_NN + gamma L_comm_uns
+};
+
+/** \brief "nn", "nn_nnsym", "sup", "unsup"; false for another name. */
+bool
+parseObjective (const std::string& name, Objective& objective);
+const char*
+objectiveName (Objective objective);
+
+/** \brief How a soft map is held to its ground-truth map: wherever the objective has an L_NN
+ * term (the pairwise map, and the self-maps of NN_NNSYM), that term is one of these.
+ */
+enum class MatchLoss
+{
+  POSITION,   //!< L_NN, the paper's: |S P_Y - T P_Y|^2, the row's mean position against the true one
+  LIKELIHOOD  //!< -sum_i log S[i, T(i)], the row's weight on the true point (likelihoodLoss)
+};
+
+/** \brief "position", "likelihood"; false for another name. */
+bool
+parseMatchLoss (const std::string& name, MatchLoss& loss);
+const char*
+matchLossName (MatchLoss loss);
+
+/** \brief The paper's gamma: 1 for sup (and for the NN_sym ablation), 0.2 for unsup, 0 for nn. */
+double
+defaultGamma (Objective objective);
+
+/** \brief One training pair: coordinates as the network sees them (already normalised) and
+ * the ground truth. sym_x / sym_y are needed by SUP and NN_NNSYM only.
+ */
+template <typename Scalar>
+struct TrainingPair
+{
+  MatrixT<Scalar> x, y;           //!< n_X x 3, n_Y x 3
+  std::vector<int> map_xy;        //!< for each point of X, its corresponding point of Y
+  std::vector<int> sym_x, sym_y;  //!< for each point, its symmetric point in the same cloud
+};
+
+struct LossOptions
+{
+  Objective objective = Objective::SUP;
+  MatchLoss match_loss = MatchLoss::POSITION;
+  double gamma = 1.0;
+  double tau = 0.3;
+  /** \brief Rows of A sampled by the unsupervised commutativity estimator; a value <= 0 or at
+   * least the cloud size gives the exact loss.
+   */
+  int comm_rows = 256;
+  /** \brief The axis the flipped clouds Xf, Yf are reflected along (0 = x). */
+  int flip_axis = 0;
+};
+
+/** \brief Batch means of the loss and of its two terms. */
+struct LossValues
+{
+  double total = 0, nn = 0, regularizer = 0;
+};
+
+/** \brief Forward, losses and backward of one batch of pairs through one network (Siamese:
+ * every cloud of the batch, flipped ones included, goes through a single forward call, so
+ * batch-norm statistics are over the whole batch). The batch loss is the mean over pairs.
+ */
+template <typename Scalar>
+class TrainingStep
+{
+public:
+  TrainingStep (PointNet<Scalar>& network, const LossOptions& options, std::uint64_t seed = 0);
+  ~TrainingStep ();
+
+  /** \brief Zeroes and fills network.getGradients() with the gradient of the batch loss.
+   * Returns false (PCL_ERROR) on a malformed batch (empty, non-finite, mismatched sizes,
+   * missing symmetry maps).
+   */
+  bool
+  computeGradients (const std::vector<TrainingPair<Scalar>>& batch, LossValues& values);
+
+  /** \brief computeGradients, then one optimiser update. */
+  bool
+  step (const std::vector<TrainingPair<Scalar>>& batch, Adam<Scalar>& optimizer, LossValues& values);
+
+  /** \brief Floating-point operations of the matrix products of one step on n_pairs pairs of
+   * n points each (network forward and backward, soft maps and losses).
+   */
+  double
+  stepFlops (std::size_t n_pairs, std::size_t n) const;
+
+  /** \brief An estimate of the memory a step on n_pairs pairs of n points each holds at its
+   * peak, in bytes: the network's tape over all the batch's clouds, and one pair's soft maps
+   * (n x n each, with their gradients and the temporaries of the losses). Known before
+   * anything is allocated, so a run that would not fit can be refused; doc/training.md
+   * compares it with measured peaks.
+   */
+  double
+  stepBytes (std::size_t n_pairs, std::size_t n) const;
+
+  const LossOptions&
+  getOptions () const
+  {
+    return options_;
+  }
+
+  /** \brief Data-parallel training: the batches given to this process are pairs
+   * [first_pair, first_pair + size) of global batches of global_pairs pairs, and reduce adds
+   * values over all processes. The loss is then the mean over the global batch, the
+   * network's batch norm uses the whole batch's statistics (PointNet::setBatchReducer, set
+   * here too) and the gradients are summed over the processes, so that every process takes
+   * the step one process with the whole batch would take.
+   */
+  void
+  setDataParallel (std::size_t first_pair, std::size_t global_pairs, BatchReducer<Scalar> reduce)
+  {
+    first_pair_ = first_pair;
+    global_pairs_ = global_pairs;
+    reduce_ = reduce;
+    network_.setBatchReducer (std::move (reduce));
+  }
+  Random&
+  getRandom ()
+  {
+    return *random_;
+  }
+  const Random&
+  getRandom () const
+  {
+    return *random_;
+  }
+
+private:
+  bool
+  checkBatch (const std::vector<TrainingPair<Scalar>>& batch) const;
+  int
+  cloudsPerPair () const;
+  /** \brief The options' match loss of soft map s against map (into points when it is L_NN). */
+  Scalar
+  matchLoss (const RowMatrixT<Scalar>& s, const MatrixT<Scalar>& points, const std::vector<int>& map,
+             RowMatrixT<Scalar>* ds, Scalar weight) const;
+
+  PointNet<Scalar>& network_;
+  LossOptions options_;
+  std::unique_ptr<Random> random_;
+  std::size_t first_pair_ = 0, global_pairs_ = 0;  // 0: the batch is the whole batch
+  BatchReducer<Scalar> reduce_;
+  // Kept from step to step: the n x n maps are too large for the allocator to recycle, and
+  // fresh pages cost more than the arithmetic on them.
+  typename PointNet<Scalar>::Tape tape_;
+  MatrixT<Scalar> points_, d_embedding_;
+  RowMatrixT<Scalar> s_xy_, ds_xy_, s_aux_, ds_aux_, s_rows_, ds_rows_;
+};
+
+}  // namespace symmatch
+}  // namespace pcl

@@ -1,0 +1,112 @@
+#include "kernels/gemm.h"
+#include <pcl/symmatch/matching/nearest_rows.h>
+#include <pcl/symmatch/matching/zoomout.h>
+
+#include <Eigen/Cholesky>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <numeric>
+#include <utility>
+
+namespace pcl {
+namespace symmatch {
+
+namespace {
+
+/** \brief Why a basis is unusable, or empty. */
+std::string
+basisProblem (const LaplacianBasis& basis, const char* name)
+{
+  const Eigen::Index n = basis.eigenvectors.rows ();
+  if (n == 0 || basis.mass.size () != n || basis.eigenvalues.size () != basis.eigenvectors.cols ())
+    return std::string ("the ") + name + " basis is empty or its eigenvectors (" + std::to_string (n) + " x " +
+           std::to_string (basis.eigenvectors.cols ()) + "), eigenvalues (" +
+           std::to_string (basis.eigenvalues.size ()) + ") and mass (" + std::to_string (basis.mass.size ()) +
+           ") disagree in size";
+  if (!basis.eigenvectors.allFinite () || !(basis.mass.array () > 0.0).all () || !basis.mass.allFinite ())
+    return std::string ("the ") + name + " basis has non-finite eigenvectors or a mass that is not positive";
+  return {};
+}
+
+}  // namespace
+
+bool
+zoomOut (const LaplacianBasis& source, const LaplacianBasis& target, const ZoomOutOptions& options,
+         std::vector<int>& map, std::string& error)
+{
+  error = basisProblem (source, "source");
+  if (error.empty ())
+    error = basisProblem (target, "target");
+  if (!error.empty ())
+    return false;
+  const Eigen::Index source_size = source.eigenvectors.rows (), target_size = target.eigenvectors.rows ();
+  const Eigen::Index columns = std::min (source.eigenvectors.cols (), target.eigenvectors.cols ());
+  if (options.k_start < 1 || options.k_end < options.k_start || options.k_end > columns || options.step < 1 ||
+      options.threads < 0) {
+    error = "ZoomOut needs 1 <= k_start (" + std::to_string (options.k_start) + ") <= k_end (" +
+            std::to_string (options.k_end) + ") <= basis size (" + std::to_string (columns) + "), step (" +
+            std::to_string (options.step) + ") >= 1 and threads >= 0";
+    return false;
+  }
+  if (map.size () != static_cast<std::size_t> (source_size)) {
+    error = "the map has " + std::to_string (map.size ()) + " entries for " + std::to_string (source_size) +
+            " source points";
+    return false;
+  }
+  std::vector<int> matched;
+  for (std::size_t i = 0; i < map.size (); ++i) {
+    if (map[i] < -1 || map[i] >= target_size) {
+      error = "map entry " + std::to_string (i) + " is " + std::to_string (map[i]) + ", not -1 or a target index (" +
+              std::to_string (target_size) + " points)";
+      return false;
+    }
+    if (map[i] >= 0)
+      matched.push_back (static_cast<int> (i));
+  }
+  if (matched.size () < static_cast<std::size_t> (options.k_start)) {
+    error = "the map matches " + std::to_string (matched.size ()) + " points, fewer than k_start (" +
+            std::to_string (options.k_start) + ")";
+    return false;
+  }
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads ();
+
+  std::vector<int> current = map;
+  for (int k = options.k_start;; k = std::min (k + options.step, options.k_end)) {
+    // The least-squares fit over the matched rows: (X^T M X) C = X^T M Y[map].
+    const Eigen::Index rows = static_cast<Eigen::Index> (matched.size ());
+    Eigen::MatrixXd plain (rows, k), weighted (rows, k), pulled (rows, k);
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const int i = matched[r];
+      plain.row (r) = source.eigenvectors.row (i).head (k);
+      weighted.row (r) = source.mass[i] * plain.row (r);
+      pulled.row (r) = target.eigenvectors.row (current[i]).head (k);
+    }
+    // Products of n k^2 stay on one thread: threading them gains little and, on a machine
+    // with a busy core, made a whole run five times slower.
+    Eigen::MatrixXd gram (k, k), right (k, k);
+    multiply (weighted.transpose (), plain, gram);
+    multiply (weighted.transpose (), pulled, right);
+    const Eigen::LLT<Eigen::MatrixXd> cholesky (gram);
+    if (cholesky.info () != Eigen::Success) {
+      error = "the matched source points do not span " + std::to_string (k) + " basis functions";
+      return false;
+    }
+    const Eigen::MatrixXd c_transpose = cholesky.solve (right).transpose ();
+
+    Eigen::MatrixXd mapped (target_size, k);
+    multiply (target.eigenvectors.leftCols (k), c_transpose, mapped);
+    nearestRows (source.eigenvectors.leftCols (k).cast<float> (), mapped.cast<float> (), current, threads);
+    if (k == options.k_end)
+      break;
+    // From now on every source point is matched.
+    matched.resize (current.size ());
+    std::iota (matched.begin (), matched.end (), 0);
+  }
+  map = std::move (current);
+  return true;
+}
+
+}  // namespace symmatch
+}  // namespace pcl

@@ -1,0 +1,358 @@
+#include "common/atomic_file.h"
+#include "common/byte_stream.h"
+#include "common/checksum.h"
+#include <pcl/symmatch/model_file.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+namespace {
+
+static_assert (std::numeric_limits<float>::is_iec559 && sizeof (float) == 4,
+               "the model file stores floats as IEEE-754 binary32 bit patterns");
+
+constexpr char kMagic[8] = {'S', 'Y', 'M', 'M', 'A', 'T', 'C', 'H'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::size_t kHeaderSizeOffset = 12;
+// Caps the architecture lists so that a corrupted header cannot describe absurd networks.
+constexpr std::uint32_t kMaxLayers = 64;
+constexpr std::uint32_t kMaxWidth = 65536;  // as PointNetConfig::isValid
+
+constexpr const char* kListNames[3] = {"per-point", "global", "head"};
+
+/** \brief The three width lists of PointNetConfig in file order (names in kListNames). */
+template <typename Config>
+auto
+widthLists (Config& config)
+{
+  return std::array{&config.point_widths, &config.global_widths, &config.head_widths};
+}
+
+/** \brief Parameter and buffer counts implied by a valid config, computed without
+ * allocating (mirrors the layout documented in point_net.h).
+ */
+struct Layout
+{
+  std::uint64_t parameters = 0, buffers = 0;
+};
+
+Layout
+layoutOf (const PointNetConfig& config)
+{
+  Layout layout;
+  auto add_layer = [&] (std::uint64_t in, std::uint64_t out, bool hidden) {
+    layout.parameters += in * out + out + (hidden ? 2 * out : 0);
+    layout.buffers += hidden ? 2 * out : 0;
+  };
+  std::uint64_t in = 3;
+  for (int width : config.point_widths) {
+    add_layer (in, width, true);
+    in = width;
+  }
+  const std::uint64_t local_width = in;
+  for (int width : config.global_widths) {
+    add_layer (in, width, true);
+    in = width;
+  }
+  in += local_width;
+  for (int width : config.head_widths) {
+    add_layer (in, width, true);
+    in = width;
+  }
+  add_layer (in, config.embedding_size, false);
+  return layout;
+}
+
+/** \brief Everything loadModel requires of a model's content; shared by loading and
+ * saving so that every saved file loads.
+ */
+bool
+checkContents (const PointNetConfig& config, const InputNormalization& normalization,
+               const std::vector<float>& parameters, const std::vector<float>& buffers, std::string& error)
+{
+  const auto lists = widthLists (config);
+  for (std::size_t l = 0; l < lists.size (); ++l)
+    if (lists[l]->size () > kMaxLayers) {
+      error = std::string ("the ") + kListNames[l] + " MLP has " + std::to_string (lists[l]->size ()) +
+              " layers, the model format allows at most " + std::to_string (kMaxLayers);
+      return false;
+    }
+  std::string reason;
+  if (!config.isValid (reason)) {
+    error = "invalid architecture: " + reason;
+    return false;
+  }
+  if (!normalization.isValid (reason)) {
+    error = reason;
+    return false;
+  }
+  const Layout layout = layoutOf (config);
+  if (parameters.size () != layout.parameters) {
+    error = "parameter count " + std::to_string (parameters.size ()) + " does not match the architecture (" +
+            std::to_string (layout.parameters) + ")";
+    return false;
+  }
+  if (buffers.size () != layout.buffers) {
+    error = "buffer count " + std::to_string (buffers.size ()) + " does not match the architecture (" +
+            std::to_string (layout.buffers) + ")";
+    return false;
+  }
+  for (std::size_t i = 0; i < parameters.size (); ++i)
+    if (!std::isfinite (parameters[i])) {
+      error = "parameter " + std::to_string (i) + " is not finite";
+      return false;
+    }
+  for (std::size_t i = 0; i < buffers.size (); ++i)
+    if (!std::isfinite (buffers[i])) {
+      error = "batch-norm running statistic " + std::to_string (i) + " is not finite";
+      return false;
+    }
+  // Each hidden layer holds its running means, then its running variances.
+  std::size_t offset = 0;
+  for (const auto* list : lists)
+    for (int width : *list) {
+      for (std::size_t i = offset + width; i < offset + 2 * std::size_t (width); ++i)
+        if (buffers[i] < 0.0f) {
+          error = "batch-norm running variance " + std::to_string (i) + " is negative";
+          return false;
+        }
+      offset += 2 * std::size_t (width);
+    }
+  return true;
+}
+
+/** \brief Reads a count followed by that many u32 widths. */
+bool
+readWidths (ByteReader& reader, const char* name, std::vector<std::uint32_t>& widths, std::string& error)
+{
+  std::uint32_t count;
+  if (!reader.u32 (count, (std::string (name) + " layer count").c_str ()))
+    return false;
+  if (count > kMaxLayers) {
+    error = std::string ("the ") + name + " MLP has " + std::to_string (count) +
+            " layers, the model format allows at most " + std::to_string (kMaxLayers);
+    return false;
+  }
+  widths.resize (count);
+  for (auto& width : widths)
+    if (!reader.u32 (width, (std::string (name) + " widths").c_str ()))
+      return false;
+  return true;
+}
+
+/** \brief A u32 width of the file as the config's int; values beyond the cap, which int
+ * might not hold, are rejected here with isValid's wording.
+ */
+bool
+toWidth (std::uint32_t value, const char* name, int& width, std::string& error)
+{
+  if (value > kMaxWidth) {
+    error = std::string ("invalid architecture: ") + name + " " + std::to_string (value) + " is outside [1, 65536]";
+    return false;
+  }
+  width = static_cast<int> (value);
+  return true;
+}
+
+std::vector<float>
+decodeFloats (const std::string& bytes, std::size_t offset, std::size_t count)
+{
+  std::vector<float> values (count);
+  for (std::size_t i = 0; i < count; ++i)
+    values[i] = ByteReader::decodeF32 (bytes.data () + offset + 4 * i);
+  return values;
+}
+
+}  // namespace
+
+std::string
+serializeModel (const EmbeddingModel& model)
+{
+  const PointNet<float>& network = model.getNetwork ();
+  const PointNetConfig& config = network.getConfig ();
+  const std::vector<float>& parameters = network.getParameters ();
+  const std::vector<float>& buffers = network.getBuffers ();
+  const std::size_t widths = config.point_widths.size () + config.global_widths.size () + config.head_widths.size ();
+  ByteWriter writer (40 + 4 * widths + 20 + 4 * (parameters.size () + buffers.size ()));
+  writer.raw (kMagic, sizeof kMagic);
+  writer.u32 (kVersion);
+  writer.u32 (0);  // header size, patched once the header is written
+  for (const auto* list : widthLists (config)) {
+    writer.u32 (static_cast<std::uint32_t> (list->size ()));
+    for (int width : *list)
+      writer.u32 (static_cast<std::uint32_t> (width));
+  }
+  writer.u32 (static_cast<std::uint32_t> (config.embedding_size));
+  writer.u32 (static_cast<std::uint32_t> (model.getNormalization ().mode));
+  writer.f32 (model.getNormalization ().target_rms);
+  writer.patchU32 (kHeaderSizeOffset, static_cast<std::uint32_t> (writer.bytes ().size ()));
+  writer.u64 (parameters.size ());
+  for (float value : parameters)
+    writer.f32 (value);
+  writer.u64 (buffers.size ());
+  for (float value : buffers)
+    writer.f32 (value);
+  writer.u32 (crc32 (writer.bytes ().data (), writer.bytes ().size ()));
+  return std::move (writer.bytes ());
+}
+
+EmbeddingModel::Ptr
+deserializeModel (const std::string& bytes, std::string& error)
+{
+  if (bytes.empty ()) {
+    error = "empty file";
+    return nullptr;
+  }
+  // Magic and version first: a file of another kind or version is not "corrupted".
+  if (std::memcmp (bytes.data (), kMagic, std::min (bytes.size (), sizeof kMagic)) != 0) {
+    error = "not a pcl_symmatch model file";
+    return nullptr;
+  }
+  ByteReader reader (bytes, error);
+  std::uint32_t version, header_size;
+  if (!reader.skip (sizeof kMagic, "magic") || !reader.u32 (version, "format version"))
+    return nullptr;
+  if (version != kVersion) {
+    error = "model format version " + std::to_string (version) + ", this build reads " + std::to_string (kVersion);
+    return nullptr;
+  }
+
+  // Walk the structure to find the checksum; every count is checked against the bytes left
+  // before anything is allocated.
+  std::array<std::vector<std::uint32_t>, 3> raw_widths;
+  std::uint32_t embedding_size, mode, rms_bits;
+  if (!reader.u32 (header_size, "header size"))
+    return nullptr;
+  for (std::size_t l = 0; l < raw_widths.size (); ++l)
+    if (!readWidths (reader, kListNames[l], raw_widths[l], error))
+      return nullptr;
+  if (!reader.u32 (embedding_size, "embedding size") || !reader.u32 (mode, "normalisation mode") ||
+      !reader.u32 (rms_bits, "normalisation scale"))
+    return nullptr;
+  const std::size_t header_end = reader.position ();
+  std::uint64_t counts[2];
+  std::size_t offsets[2];
+  const char* count_names[2] = {"parameter", "buffer"};
+  for (int s = 0; s < 2; ++s) {
+    if (!reader.u64 (counts[s], (std::string (count_names[s]) + " count").c_str ()))
+      return nullptr;
+    if (counts[s] > reader.remaining () / 4) {
+      error = "truncated or corrupted (the file declares " + std::to_string (counts[s]) + " " + count_names[s] +
+              "s but only " + std::to_string (reader.remaining ()) + " bytes remain)";
+      return nullptr;
+    }
+    offsets[s] = reader.position ();
+    reader.skip (4 * counts[s], count_names[s]);  // cannot fail, checked above
+  }
+  const std::size_t checksum_offset = reader.position ();
+  std::uint32_t checksum;
+  if (!reader.u32 (checksum, "checksum"))
+    return nullptr;
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+  if (checksum != crc32 (bytes.data (), checksum_offset)) {
+    error = "corrupted (checksum mismatch)";
+    return nullptr;
+  }
+#endif
+  if (reader.remaining () != 0) {
+    error = std::to_string (reader.remaining ()) + " trailing bytes after the checksum";
+    return nullptr;
+  }
+
+  // The bytes are as written; now check that they describe a valid model.
+  if (header_size != header_end) {
+    error = "header size field says " + std::to_string (header_size) + " bytes, the header has " +
+            std::to_string (header_end);
+    return nullptr;
+  }
+  PointNetConfig config;
+  const auto lists = widthLists (config);
+  for (std::size_t l = 0; l < lists.size (); ++l) {
+    lists[l]->resize (raw_widths[l].size ());
+    const std::string name = std::string (kListNames[l]) + " width";
+    for (std::size_t i = 0; i < raw_widths[l].size (); ++i)
+      if (!toWidth (raw_widths[l][i], name.c_str (), (*lists[l])[i], error))
+        return nullptr;
+  }
+  if (!toWidth (embedding_size, "embedding size", config.embedding_size, error))
+    return nullptr;
+  InputNormalization normalization;
+  normalization.mode = static_cast<InputNormalization::Mode> (mode);
+  std::memcpy (&normalization.target_rms, &rms_bits, sizeof rms_bits);
+  std::vector<float> parameters = decodeFloats (bytes, offsets[0], counts[0]);
+  std::vector<float> buffers = decodeFloats (bytes, offsets[1], counts[1]);
+  if (!checkContents (config, normalization, parameters, buffers, error))
+    return nullptr;
+
+  // checkContents bounded the network by the file size; only now is it built.
+  auto model = std::make_shared<EmbeddingModel> (config, normalization);
+  PointNet<float>& network = model->getNetwork ();
+  // The authoritative layout is PointNet's own; layoutOf only guards the allocation.
+  if (network.getConfig () != config || network.getParameters ().size () != parameters.size () ||
+      network.getBuffers ().size () != buffers.size ()) {
+    error = "internal error: the network's parameter layout differs from the model format's";
+    return nullptr;
+  }
+  network.getParameters () = std::move (parameters);
+  network.getBuffers () = std::move (buffers);
+  return model;
+}
+
+bool
+saveModel (const EmbeddingModel& model, const std::string& path, std::string& error)
+{
+  if (path.empty ()) {
+    error = "empty model file path";
+    return false;
+  }
+  const PointNet<float>& network = model.getNetwork ();
+  std::string reason;
+  if (!checkContents (network.getConfig (), model.getNormalization (), network.getParameters (), network.getBuffers (),
+                      reason)) {
+    error = "refusing to save a model that could not be loaded: " + reason;
+    return false;
+  }
+  const std::string bytes = serializeModel (model);
+  return replaceFile (
+      path, [&] (int fd, const std::string& temp, std::string& reason) { return writeAll (fd, bytes, temp, reason); },
+      error);
+}
+
+EmbeddingModel::Ptr
+loadModel (const std::string& path, std::string& error)
+{
+  std::FILE* file = std::fopen (path.c_str (), "rb");
+  if (!file) {
+    error = "cannot open '" + path + "': " + std::strerror (errno);
+    return nullptr;
+  }
+  std::string bytes;
+  char chunk[1 << 16];
+  std::size_t size;
+  while ((size = std::fread (chunk, 1, sizeof chunk, file)) > 0)
+    bytes.append (chunk, size);
+  const bool failed = std::ferror (file) != 0;
+  const int code = errno;
+  std::fclose (file);
+  if (failed) {
+    error = "cannot read '" + path + "': " + std::strerror (code);
+    return nullptr;
+  }
+  EmbeddingModel::Ptr model = deserializeModel (bytes, error);
+  if (!model)
+    error = "'" + path + "': " + error;
+  return model;
+}
+
+}  // namespace symmatch
+}  // namespace pcl

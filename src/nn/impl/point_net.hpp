@@ -1,0 +1,454 @@
+#pragma once
+
+#include "common/random.h"
+#include "nn/impl/layers.hpp"
+#include <pcl/symmatch/nn/point_net.h>
+
+#include <pcl/console/print.h>
+
+#include <Eigen/Core>
+
+#include <cmath>
+
+namespace pcl {
+namespace symmatch {
+
+template <typename Scalar>
+PointNet<Scalar>::PointNet (const PointNetConfig& config) : config_ (config)
+{
+  std::string reason;
+  if (!config_.isValid (reason)) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] invalid architecture: %s; using the default\n", reason.c_str ());
+    config_ = PointNetConfig ();
+  }
+  std::size_t params = 0, buffers = 0;
+  auto add_layer = [&] (int in, int out, bool hidden) {
+    LayerSlots slots{in, out, 0, 0, 0, 0, 0, 0};
+    slots.weight = params;
+    params += std::size_t (in) * out;
+    slots.bias = params;
+    params += out;
+    if (hidden) {
+      slots.scale = params;
+      params += out;
+      slots.shift = params;
+      params += out;
+      slots.mean = buffers;
+      buffers += out;
+      slots.var = buffers;
+      buffers += out;
+    }
+    return slots;
+  };
+  int in = 3;
+  for (int width : config_.point_widths) {
+    point_slots_.push_back (add_layer (in, width, true));
+    in = width;
+  }
+  const int local_width = in;
+  for (int width : config_.global_widths) {
+    global_slots_.push_back (add_layer (in, width, true));
+    in = width;
+  }
+  in += local_width;  // the head sees [per-point feature | global feature]
+  for (int width : config_.head_widths) {
+    head_slots_.push_back (add_layer (in, width, true));
+    in = width;
+  }
+  output_slots_ = add_layer (in, config_.embedding_size, false);
+  parameters_.assign (params, Scalar (0));
+  gradients_.assign (params, Scalar (0));
+  buffers_.assign (buffers, Scalar (0));
+  initialize (0);
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::initialize (std::uint64_t seed)
+{
+  Random random (seed);
+  auto init_layer = [&] (const LayerSlots& slots, bool hidden) {
+    const double bound = 1.0 / std::sqrt (double (slots.in));
+    for (std::size_t i = 0; i < std::size_t (slots.in) * slots.out; ++i)
+      parameters_[slots.weight + i] = Scalar (random.uniform (-bound, bound));
+    for (int i = 0; i < slots.out; ++i)
+      parameters_[slots.bias + i] = Scalar (random.uniform (-bound, bound));
+    if (hidden)
+      for (int i = 0; i < slots.out; ++i) {
+        parameters_[slots.scale + i] = Scalar (1);
+        parameters_[slots.shift + i] = Scalar (0);
+        buffers_[slots.mean + i] = Scalar (0);
+        buffers_[slots.var + i] = Scalar (1);
+      }
+  };
+  for (const auto& slots : point_slots_)
+    init_layer (slots, true);
+  for (const auto& slots : global_slots_)
+    init_layer (slots, true);
+  for (const auto& slots : head_slots_)
+    init_layer (slots, true);
+  init_layer (output_slots_, false);
+  zeroGradients ();
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::zeroGradients ()
+{
+  std::fill (gradients_.begin (), gradients_.end (), Scalar (0));
+}
+
+template <typename Scalar>
+LinearView<Scalar>
+PointNet<Scalar>::linear (const LayerSlots& s) const
+{
+  return {Eigen::Map<const RowMatrixT<Scalar>> (parameters_.data () + s.weight, s.out, s.in),
+          Eigen::Map<const VectorT<Scalar>> (parameters_.data () + s.bias, s.out)};
+}
+
+template <typename Scalar>
+LinearGrad<Scalar>
+PointNet<Scalar>::linearGrad (const LayerSlots& s)
+{
+  return {Eigen::Map<RowMatrixT<Scalar>> (gradients_.data () + s.weight, s.out, s.in),
+          Eigen::Map<VectorT<Scalar>> (gradients_.data () + s.bias, s.out)};
+}
+
+template <typename Scalar>
+BatchNormView<Scalar>
+PointNet<Scalar>::batchNorm (const LayerSlots& s) const
+{
+  return {Eigen::Map<const VectorT<Scalar>> (parameters_.data () + s.scale, s.out),
+          Eigen::Map<const VectorT<Scalar>> (parameters_.data () + s.shift, s.out)};
+}
+
+template <typename Scalar>
+BatchNormGrad<Scalar>
+PointNet<Scalar>::batchNormGrad (const LayerSlots& s)
+{
+  return {Eigen::Map<VectorT<Scalar>> (gradients_.data () + s.scale, s.out),
+          Eigen::Map<VectorT<Scalar>> (gradients_.data () + s.shift, s.out)};
+}
+
+template <typename Scalar>
+BatchNormStats<Scalar>
+PointNet<Scalar>::runningStats (const LayerSlots& s)
+{
+  return {Eigen::Map<VectorT<Scalar>> (buffers_.data () + s.mean, s.out),
+          Eigen::Map<VectorT<Scalar>> (buffers_.data () + s.var, s.out)};
+}
+
+template <typename Scalar>
+bool
+PointNet<Scalar>::checkInput (const Matrix& points, const std::vector<int>& offsets, bool needs_batch_stats) const
+{
+  if (points.cols () != 3) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] points must have 3 columns (x, y, z), got %d\n", int (points.cols ()));
+    return false;
+  }
+  if (offsets.size () < 2 || offsets.front () != 0 || offsets.back () != points.rows ()) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] cloud offsets must run from 0 to the number of points (%d)\n",
+               int (points.rows ()));
+    return false;
+  }
+  for (std::size_t b = 1; b < offsets.size (); ++b)
+    if (offsets[b] <= offsets[b - 1]) {
+      PCL_ERROR ("[pcl::symmatch::PointNet] cloud %d of the batch is empty\n", int (b - 1));
+      return false;
+    }
+  if (!points.allFinite ()) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] the input has non-finite coordinates\n");
+    return false;
+  }
+  const std::size_t clouds = offsets.size () - 1;
+  if (needs_batch_stats && !global_slots_.empty () && clouds < 2) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] training needs at least 2 clouds per batch for the global batch norm\n");
+    return false;
+  }
+  if (needs_batch_stats && points.rows () < 2) {
+    PCL_ERROR ("[pcl::symmatch::PointNet] training needs at least 2 points per batch for batch norm\n");
+    return false;
+  }
+  return true;
+}
+
+template <typename Scalar>
+bool
+PointNet<Scalar>::embed (const Matrix& points, Matrix& embedding, int threads) const
+{
+  const std::vector<int> offsets{0, int (points.rows ())};
+  if (!checkInput (points, offsets, false))
+    return false;
+  threads = threads < 1 ? 1 : threads;
+  const Eigen::Index n = points.rows (), chunk = Eigen::Index (inference_chunk_);
+  if (n <= chunk) {
+    run (points, offsets, nullptr, embedding, threads);
+    return true;
+  }
+  // Inference is per point but for the max-pool: pool the per-point features chunk by chunk,
+  // then compute them again, chunk by chunk, for the head. Memory is then chunk x the widest
+  // layer instead of points x it, for the per-point MLP run twice (a sixth more work with
+  // the default widths).
+  Matrix ping, pong, part, pooled;
+  const auto chunkPoints = [&] (Eigen::Index begin) {
+    return Matrix (points.middleRows (begin, std::min (chunk, n - begin)));
+  };
+  for (Eigen::Index begin = 0; begin < n; begin += chunk) {
+    const Matrix chunk_points = chunkPoints (begin);
+    const Matrix chunk_max = pointLayers (chunk_points, nullptr, ping, pong, threads).colwise ().maxCoeff ();
+    pooled = begin == 0 ? chunk_max : Matrix (pooled.cwiseMax (chunk_max));
+  }
+  Matrix head_global;
+  globalLayers (pooled, nullptr, head_global, threads);
+  embedding.resize (n, config_.embedding_size);
+  for (Eigen::Index begin = 0; begin < n; begin += chunk) {
+    const Matrix chunk_points = chunkPoints (begin);
+    const Matrix& features = pointLayers (chunk_points, nullptr, ping, pong, threads);
+    headLayers (features, {0, int (chunk_points.rows ())}, head_global, nullptr, ping, pong, part, threads);
+    embedding.middleRows (begin, chunk_points.rows ()) = part;
+  }
+  return true;
+}
+
+template <typename Scalar>
+bool
+PointNet<Scalar>::forward (const Matrix& points, const std::vector<int>& offsets, Tape& tape)
+{
+  if (!checkInput (points, offsets, true))
+    return false;
+  run (points, offsets, &tape, tape.embedding, threads_);
+  auto update = [this] (const std::vector<LayerSlots>& slots, const std::vector<BatchNormCache<Scalar>>& caches) {
+    for (std::size_t l = 0; l < slots.size (); ++l) {
+      BatchNormStats<Scalar> running = runningStats (slots[l]);
+      updateRunningStats (caches[l], running);
+    }
+  };
+  update (point_slots_, tape.point_layers);
+  update (global_slots_, tape.global_layers);
+  update (head_slots_, tape.head_layers);
+  return true;
+}
+
+template <typename Scalar>
+typename PointNet<Scalar>::Matrix&
+PointNet<Scalar>::layerOutput (const Matrix* input, BatchNormCache<Scalar>* cache, Matrix& ping, Matrix& pong)
+{
+  return cache ? cache->normalized : input == &ping ? pong : ping;
+}
+
+template <typename Scalar>
+const typename PointNet<Scalar>::Matrix*
+PointNet<Scalar>::activate (const LayerSlots& s, Matrix& z, BatchNormCache<Scalar>* cache, int threads) const
+{
+  const LinearView<Scalar> layer = linear (s);
+  if (cache) {
+    batchNormReluForward (layer.bias, batchNorm (s), *cache, threads, reduce_);
+    return &cache->activation;
+  }
+  batchNormReluInference (z, layer.bias, batchNorm (s),
+                          Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.mean, s.out),
+                          Eigen::Map<const VectorT<Scalar>> (buffers_.data () + s.var, s.out), threads);
+  return &z;
+}
+
+template <typename Scalar>
+const typename PointNet<Scalar>::Matrix&
+PointNet<Scalar>::pointLayers (const Matrix& points, Tape* tape, Matrix& ping, Matrix& pong, int threads) const
+{
+  const Matrix* x = &points;
+  for (std::size_t l = 0; l < point_slots_.size (); ++l) {
+    BatchNormCache<Scalar>* c = tape ? &tape->point_layers[l] : nullptr;
+    Matrix& z = layerOutput (x, c, ping, pong);
+    linearForward (*x, linear (point_slots_[l]), z, threads, false);
+    x = activate (point_slots_[l], z, c, threads);
+  }
+  return *x;
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::globalLayers (const Matrix& pooled, Tape* tape, Matrix& head_global, int threads) const
+{
+  Matrix global = pooled;  // one row per cloud
+  for (std::size_t l = 0; l < global_slots_.size (); ++l) {
+    BatchNormCache<Scalar>* c = tape ? &tape->global_layers[l] : nullptr;
+    Matrix z;
+    Matrix& out = c ? c->normalized : z;
+    linearForward (global, linear (global_slots_[l]), out, threads, false);
+    global = *activate (global_slots_[l], out, c, threads);
+  }
+  // The first head layer sees [feature | global]: its global part is computed once per cloud.
+  const LayerSlots& first = head_slots_.front ();
+  head_global.resize (global.rows (), first.out);
+  multiply (global, linear (first).weight.rightCols (global.cols ()).transpose (), head_global, Scalar (1), Scalar (0),
+            threads);
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::headLayers (const Matrix& features, const std::vector<int>& offsets, const Matrix& head_global,
+                              Tape* tape, Matrix& ping, Matrix& pong, Matrix& embedding, int threads) const
+{
+  const LayerSlots& first = head_slots_.front ();
+  BatchNormCache<Scalar>* c0 = tape ? &tape->head_layers[0] : nullptr;
+  Matrix& z0 = layerOutput (&features, c0, ping, pong);
+  z0.resize (features.rows (), first.out);
+  multiply (features, linear (first).weight.leftCols (features.cols ()).transpose (), z0, Scalar (1), Scalar (0),
+            threads);
+  for (std::size_t b = 0; b + 1 < offsets.size (); ++b)
+    z0.middleRows (offsets[b], offsets[b + 1] - offsets[b]).rowwise () += head_global.row (Eigen::Index (b));
+  const Matrix* x = activate (first, z0, c0, threads);
+  for (std::size_t l = 1; l < head_slots_.size (); ++l) {
+    BatchNormCache<Scalar>* c = tape ? &tape->head_layers[l] : nullptr;
+    Matrix& z = layerOutput (x, c, ping, pong);
+    linearForward (*x, linear (head_slots_[l]), z, threads, false);
+    x = activate (head_slots_[l], z, c, threads);
+  }
+  Matrix local_raw;
+  Matrix& raw = tape ? tape->raw : local_raw;
+  linearForward (*x, linear (output_slots_), raw, threads);
+  normalizeRows (raw, embedding);
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& embedding,
+                       int threads) const
+{
+  const int clouds = int (offsets.size ()) - 1;
+  if (tape) {
+    tape->offsets = offsets;
+    tape->points = points;
+    tape->point_layers.resize (point_slots_.size ());
+    tape->global_layers.resize (global_slots_.size ());
+    tape->head_layers.resize (head_slots_.size ());
+  }
+  // Inference alternates between two buffers; training writes every layer into the tape
+  // (whose matrices keep their memory from one step to the next).
+  Matrix ping, pong;
+  const Matrix& features = pointLayers (points, tape, ping, pong, threads);  // pooled, and seen by the head
+  const Eigen::Index local_width = features.cols ();
+  Matrix pooled (clouds, local_width);
+  Eigen::MatrixXi argmax (clouds, local_width);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (Eigen::Index c = 0; c < local_width; ++c)
+    for (int b = 0; b < clouds; ++b) {
+      Eigen::Index row;
+      pooled (b, c) = features.col (c).segment (offsets[b], offsets[b + 1] - offsets[b]).maxCoeff (&row);
+      argmax (b, c) = int (offsets[b] + row);
+    }
+  Matrix head_global;
+  globalLayers (pooled, tape, head_global, threads);
+  headLayers (features, offsets, head_global, tape, ping, pong, embedding, threads);
+  if (tape) {
+    tape->argmax = std::move (argmax);
+    tape->pooled = std::move (pooled);
+  }
+}
+
+template <typename Scalar>
+void
+PointNet<Scalar>::backward (Tape& tape, const Matrix& d_embedding, Matrix* d_points)
+{
+  // Every gradient goes into the tape's memory of the same shape: the gradient w.r.t. a
+  // layer's activation replaces that activation once the next layer's weight gradient has
+  // used it, and batchNormReluBackward turns it into the gradient w.r.t. z in place.
+  const std::vector<int>& offsets = tape.offsets;
+  const int clouds = int (offsets.size ()) - 1;
+  const auto backward_hidden = [&] (const LayerSlots& s, BatchNormCache<Scalar>& cache) -> Matrix& {
+    BatchNormGrad<Scalar> bn_grad = batchNormGrad (s);
+    batchNormReluBackward (cache, batchNorm (s), bn_grad, threads_, reduce_);
+    return cache.normalized;
+  };
+
+  Matrix d_raw;
+  normalizeRowsBackward (tape.raw, tape.embedding, d_embedding, d_raw);
+  {
+    Matrix& head_out = tape.head_layers.back ().activation;
+    LinearGrad<Scalar> grad = linearGrad (output_slots_);
+    linearBackward (head_out, d_raw, linear (output_slots_), grad, &head_out, threads_);
+  }
+  for (std::size_t l = head_slots_.size () - 1; l > 0; --l) {
+    const Matrix& dz = backward_hidden (head_slots_[l], tape.head_layers[l]);
+    Matrix& input = tape.head_layers[l - 1].activation;
+    LinearGrad<Scalar> grad = linearGrad (head_slots_[l]);
+    linearBackward (input, dz, linear (head_slots_[l]), grad, &input, threads_, false);
+  }
+
+  // First head layer: split the gradient between the per-point and the per-cloud input.
+  Matrix& features = tape.point_layers.back ().activation;
+  const Matrix& global = global_slots_.empty () ? tape.pooled : tape.global_layers.back ().activation;
+  const Eigen::Index local_width = features.cols ();
+  Matrix d_global (clouds, global.cols ());
+  {
+    const LayerSlots& first = head_slots_.front ();
+    const Matrix& dz = backward_hidden (first, tape.head_layers[0]);
+    Matrix d_cloud (clouds, first.out);
+    for (int b = 0; b < clouds; ++b)
+      d_cloud.row (b) = dz.middleRows (offsets[b], offsets[b + 1] - offsets[b]).colwise ().sum ();
+    const LinearView<Scalar> layer = linear (first);
+    LinearGrad<Scalar> grad = linearGrad (first);
+    multiply (dz.transpose (), features, grad.weight.leftCols (local_width), Scalar (1), Scalar (1), threads_);
+    multiply (d_cloud.transpose (), global, grad.weight.rightCols (global.cols ()), Scalar (1), Scalar (1), threads_);
+    multiply (dz, layer.weight.leftCols (local_width), features, Scalar (1), Scalar (0), threads_);
+    multiply (d_cloud, layer.weight.rightCols (global.cols ()), d_global, Scalar (1), Scalar (0), threads_);
+  }
+
+  for (std::size_t l = global_slots_.size (); l-- > 0;) {
+    BatchNormCache<Scalar>& cache = tape.global_layers[l];
+    cache.activation = d_global;
+    const Matrix& dz = backward_hidden (global_slots_[l], cache);
+    const Matrix& input = l > 0 ? tape.global_layers[l - 1].activation : tape.pooled;
+    LinearGrad<Scalar> grad = linearGrad (global_slots_[l]);
+    linearBackward (input, dz, linear (global_slots_[l]), grad, &d_global, threads_, false);
+  }
+
+  // Max-pool: each cloud's gradient goes to the point that won the pool.
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (Eigen::Index c = 0; c < local_width; ++c)
+    for (int b = 0; b < clouds; ++b)
+      features (tape.argmax (b, c), c) += d_global (b, c);
+
+  for (std::size_t l = point_slots_.size (); l-- > 0;) {
+    const Matrix& dz = backward_hidden (point_slots_[l], tape.point_layers[l]);
+    LinearGrad<Scalar> grad = linearGrad (point_slots_[l]);
+    if (l > 0) {
+      Matrix& input = tape.point_layers[l - 1].activation;
+      linearBackward (input, dz, linear (point_slots_[l]), grad, &input, threads_, false);
+    }
+    else
+      linearBackward (tape.points, dz, linear (point_slots_[l]), grad, d_points, threads_, false);
+  }
+}
+
+template <typename Scalar>
+double
+PointNet<Scalar>::forwardFlops (std::size_t points, std::size_t clouds) const
+{
+  const double n = double (points), b = double (clouds);
+  double flops = 0;
+  for (const auto& s : point_slots_)
+    flops += 2 * n * s.in * s.out;
+  for (const auto& s : global_slots_)
+    flops += 2 * b * s.in * s.out;
+  const int local_width = point_slots_.back ().out;
+  const LayerSlots& first = head_slots_.front ();
+  flops += 2 * n * local_width * first.out + 2 * b * (first.in - local_width) * first.out;
+  for (std::size_t l = 1; l < head_slots_.size (); ++l)
+    flops += 2 * n * head_slots_[l].in * head_slots_[l].out;
+  flops += 2 * n * output_slots_.in * output_slots_.out;
+  return flops;
+}
+
+template <typename Scalar>
+double
+PointNet<Scalar>::backwardFlops (std::size_t points, std::size_t clouds) const
+{
+  // Weight and input gradients each cost one forward product; the first layer has no
+  // input gradient.
+  const LayerSlots& s = point_slots_.front ();
+  return 2 * forwardFlops (points, clouds) - 2 * double (points) * s.in * s.out;
+}
+
+}  // namespace symmatch
+}  // namespace pcl

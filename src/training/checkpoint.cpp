@@ -1,0 +1,57 @@
+#include "common/atomic_file.h"
+#include "common/byte_stream.h"
+#include "common/checksum.h"
+#include <pcl/symmatch/training/checkpoint.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace pcl {
+namespace symmatch {
+
+bool
+saveCheckpoint (const Trainer& trainer, const std::string& path, std::string& error)
+{
+  ByteWriter writer;
+  writer.bytes () = trainer.serializeState ();
+  writer.u32 (crc32 (writer.bytes ().data (), writer.bytes ().size ()));
+  return replaceFile (
+      path,
+      [&] (int fd, const std::string& temp, std::string& reason) {
+        return writeAll (fd, writer.bytes (), temp, reason);
+      },
+      error);
+}
+
+bool
+loadCheckpoint (Trainer& trainer, const std::string& path, std::string& error)
+{
+  std::ifstream in (path, std::ios::binary);
+  if (!in) {
+    error = "cannot open '" + path + "': " + std::strerror (errno);
+    return false;
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf ();
+  std::string bytes = buffer.str ();
+  if (bytes.size () < 4) {
+    error = path + ": not a checkpoint (" + std::to_string (bytes.size ()) + " bytes)";
+    return false;
+  }
+  const std::uint32_t stored = ByteReader::decodeU32 (bytes.data () + bytes.size () - 4);
+  bytes.resize (bytes.size () - 4);
+  if (stored != crc32 (bytes.data (), bytes.size ())) {
+    error = path + ": damaged or not a checkpoint (checksum mismatch)";
+    return false;
+  }
+  if (!trainer.deserializeState (bytes, error)) {
+    error = path + ": " + error;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace symmatch
+}  // namespace pcl

@@ -1,0 +1,180 @@
+#include "common/random.h"
+#include <pcl/symmatch/training/training_pair_sampler.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/kdtree/kdtree_flann.h>
+
+namespace pcl {
+namespace symmatch {
+
+namespace {
+
+/** The reason why shape cannot give a pair (empty when it can). */
+std::string
+shapeProblem (const TrainingShape& shape, int points, bool with_symmetry)
+{
+  const std::string where = "shape '" + shape.name + "': ";
+  const int n = int (shape.vertices.size ());
+  if (n < points)
+    return where + std::to_string (n) + " vertices, fewer than the " + std::to_string (points) + " points asked for";
+  if (shape.row_of_vertex.size () != shape.vertices.size ())
+    return where + std::to_string (shape.row_of_vertex.size ()) + " rows of vertices for " + std::to_string (n) +
+           " vertices";
+  const int rows = int (shape.row_vertex.size ());
+  for (int v = 0; v < n; ++v) {
+    if (!pcl::isFinite (shape.vertices[v]))
+      return where + "vertex " + std::to_string (v) + " is not finite";
+    if (shape.row_of_vertex[v] < 0 || shape.row_of_vertex[v] >= rows)
+      return where + "vertex " + std::to_string (v) + " has row " + std::to_string (shape.row_of_vertex[v]) + " of " +
+             std::to_string (rows);
+  }
+  for (int r = 0; r < rows; ++r)
+    if (shape.row_vertex[r] < 0 || shape.row_vertex[r] >= n)
+      return where + "row " + std::to_string (r) + " names vertex " + std::to_string (shape.row_vertex[r]) + " of " +
+             std::to_string (n);
+  if (!with_symmetry)
+    return {};
+  if (shape.symmetric_vertex.size () != shape.vertices.size ())
+    return where + "symmetry (or mirror augmentation) asked for, but the shape has no symmetric vertices";
+  for (int v = 0; v < n; ++v)
+    if (shape.symmetric_vertex[v] < 0 || shape.symmetric_vertex[v] >= n)
+      return where + "vertex " + std::to_string (v) + " has symmetric vertex " +
+             std::to_string (shape.symmetric_vertex[v]) + " of " + std::to_string (n);
+  return {};
+}
+
+/** The sampled points of a shape, clean, and the sampled point nearest to any vertex: the
+ * vertex itself when it is sampled (most lookups, as most vertices are), else the first
+ * sampled one of its TrainingShape::neighbours, else a kd-tree's answer, the tree built at the
+ * first such lookup. Answers are kept since many-to-one rows ask for one vertex several times.
+ */
+class SampledPoints
+{
+public:
+  SampledPoints (const TrainingShape& shape, const std::vector<int>& sample)
+  : shape_ (shape), points_ (new pcl::PointCloud<pcl::PointXYZ>), in_sample_ (shape.vertices.size (), -1)
+  {
+    points_->reserve (sample.size ());
+    for (std::size_t k = 0; k < sample.size (); ++k) {
+      points_->push_back (shape.vertices[sample[k]]);
+      in_sample_[sample[k]] = int (k);
+    }
+    nearest_ = in_sample_;
+    if (shape.neighbours.size () == shape.vertices.size () * std::size_t (training_shape_neighbours))
+      lists_ = shape.neighbours.data ();
+  }
+
+  /** The index in the sample of the sampled point nearest to vertex v of the shape. */
+  int
+  nearest (int v)
+  {
+    if (nearest_[v] >= 0)
+      return nearest_[v];
+    if (lists_) {
+      const int* list = lists_ + std::size_t (v) * training_shape_neighbours;
+      for (int k = 0; k < training_shape_neighbours && list[k] >= 0; ++k)
+        if (in_sample_[list[k]] >= 0)
+          return nearest_[v] = in_sample_[list[k]];
+    }
+    if (!tree_built_) {
+      tree_.setInputCloud (points_);
+      tree_built_ = true;
+    }
+    tree_.nearestKSearch (shape_.vertices[v], 1, found_, squared_);
+    return nearest_[v] = found_.front ();
+  }
+
+  const pcl::PointCloud<pcl::PointXYZ>&
+  points () const
+  {
+    return *points_;
+  }
+
+private:
+  const TrainingShape& shape_;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr points_;
+  std::vector<int> in_sample_, nearest_;
+  const int* lists_ = nullptr;  // shape_.neighbours, when it holds a list for every vertex
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree_;
+  bool tree_built_ = false;
+  std::vector<int> found_;
+  std::vector<float> squared_;
+};
+
+/** Augments a copy of the clean sampled points and normalises it as the model's input,
+ * mirrored (x -> -x, as the loss makes its flipped clouds) when asked.
+ */
+bool
+networkInput (const pcl::PointCloud<pcl::PointXYZ>& clean, const AugmentationOptions& augmentation,
+              const InputNormalization& normalization, bool mirrored, Random& random, MatrixT<float>& out)
+{
+  pcl::PointCloud<pcl::PointXYZ> cloud = clean;
+  augment (cloud, augmentation, random);
+  Eigen::MatrixXf points (Eigen::Index (cloud.size ()), 3);
+  for (std::size_t k = 0; k < cloud.size (); ++k)
+    points.row (Eigen::Index (k)) = cloud[k].getVector3fMap ().transpose ();
+  if (!normalization.apply (points, out))
+    return false;
+  if (mirrored)
+    out.col (0) = -out.col (0);
+  return true;
+}
+
+}  // namespace
+
+bool
+makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, const AugmentationOptions& augmentation,
+                  const InputNormalization& normalization, bool with_symmetry, Random& random,
+                  TrainingPair<float>& pair, std::string& error)
+{
+  if (points < 1) {
+    error = "a training pair needs at least 1 point per cloud, not " + std::to_string (points);
+    return false;
+  }
+  if (!checkAugmentation (augmentation, error) || !normalization.isValid (error))
+    return false;
+  const bool mirroring = augmentation.mirror > 0;
+  for (const TrainingShape* shape : {&x, &y}) {
+    error = shapeProblem (*shape, points, with_symmetry || mirroring);
+    if (!error.empty ())
+      return false;
+  }
+  if (x.row_vertex.size () != y.row_vertex.size ()) {
+    error = "shapes '" + x.name + "' and '" + y.name + "' have different row counts (" +
+            std::to_string (x.row_vertex.size ()) + ", " + std::to_string (y.row_vertex.size ()) + ")";
+    return false;
+  }
+
+  // Drawn only when mirroring, so that runs without it keep their random stream.
+  const bool mirror_x = mirroring && random.uniform () < augmentation.mirror;
+  const bool mirror_y = mirroring && random.uniform () < augmentation.mirror;
+  const std::vector<int> sx = subsample (x.vertices, points, augmentation.subsampling, random);
+  const std::vector<int> sy = subsample (y.vertices, points, augmentation.subsampling, random);
+  SampledPoints sampled_x (x, sx), sampled_y (y, sy);
+  TrainingPair<float> result;
+  result.map_xy.resize (sx.size ());
+  for (std::size_t k = 0; k < sx.size (); ++k) {
+    // In a mirror image every vertex stands where its symmetric vertex stood, and takes its part.
+    const int part = mirror_x ? x.symmetric_vertex[sx[k]] : sx[k];
+    const int image = correspondingVertex (x, y, part);
+    result.map_xy[k] = sampled_y.nearest (mirror_y ? y.symmetric_vertex[image] : image);
+  }
+  if (with_symmetry) {
+    result.sym_x.resize (sx.size ());
+    result.sym_y.resize (sy.size ());
+    for (std::size_t k = 0; k < sx.size (); ++k)
+      result.sym_x[k] = sampled_x.nearest (x.symmetric_vertex[sx[k]]);
+    for (std::size_t k = 0; k < sy.size (); ++k)
+      result.sym_y[k] = sampled_y.nearest (y.symmetric_vertex[sy[k]]);
+  }
+  if (!networkInput (sampled_x.points (), augmentation, normalization, mirror_x, random, result.x) ||
+      !networkInput (sampled_y.points (), augmentation, normalization, mirror_y, random, result.y)) {
+    error = "shapes '" + x.name + "', '" + y.name + "': a sampled cloud could not be normalised (all points coincide)";
+    return false;
+  }
+  pair = std::move (result);
+  return true;
+}
+
+}  // namespace symmatch
+}  // namespace pcl

@@ -1,0 +1,131 @@
+#include <pcl/symmatch/training/training_shape.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace pcl {
+namespace symmatch {
+
+namespace {
+
+/** The first entry of rows that is not a vertex index of a cloud of n vertices, or -1. */
+int
+badRow (const std::vector<int>& rows, int n)
+{
+  for (std::size_t i = 0; i < rows.size (); ++i)
+    if (rows[i] < 0 || rows[i] >= n)
+      return int (i);
+  return -1;
+}
+
+}  // namespace
+
+bool
+makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& error)
+{
+  const std::string where = "shape '" + shape.name + "': ";
+  const int n = int (shape.vertices.size ());
+  if (n == 0) {
+    error = where + "no vertices";
+    return false;
+  }
+  for (int v = 0; v < n; ++v)
+    if (!pcl::isFinite (shape.vertices[v])) {
+      error = where + "vertex " + std::to_string (v) + " is not finite";
+      return false;
+    }
+  if (shape.rows.empty ()) {
+    error = where + "no ground-truth rows";
+    return false;
+  }
+  if (!shape.symmetry_rows.empty () && shape.symmetry_rows.size () != shape.rows.size ()) {
+    error = where + std::to_string (shape.symmetry_rows.size ()) + " symmetry rows for " +
+            std::to_string (shape.rows.size ()) + " rows";
+    return false;
+  }
+  for (const auto* rows : {&shape.rows, &shape.symmetry_rows}) {
+    const int bad = badRow (*rows, n);
+    if (bad >= 0) {
+      error = where + (rows == &shape.rows ? "row " : "symmetry row ") + std::to_string (bad) + " names vertex " +
+              std::to_string ((*rows)[bad]) + " of " + std::to_string (n);
+      return false;
+    }
+  }
+
+  // Several rows may name one vertex (many-to-one maps): a vertex takes the lowest of them,
+  // and the tree holds each row vertex once, in the order of its lowest row, so that the
+  // lowest tree index among equally near ones is the lowest row.
+  std::vector<int> first_row (std::size_t (n), -1);
+  std::vector<int> tree_rows;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr row_points (new pcl::PointCloud<pcl::PointXYZ>);
+  for (int i = 0; i < int (shape.rows.size ()); ++i)
+    if (first_row[shape.rows[i]] < 0) {
+      first_row[shape.rows[i]] = i;
+      tree_rows.push_back (i);
+      row_points->push_back (shape.vertices[shape.rows[i]]);
+    }
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud (row_points);
+
+  std::vector<int> row_of_vertex (static_cast<std::size_t> (n));
+  const int tree_size = int (tree_rows.size ());
+  std::vector<int> found;
+  std::vector<float> squared;
+  for (int v = 0; v < n; ++v) {
+    if (first_row[v] >= 0) {
+      row_of_vertex[v] = first_row[v];
+      continue;
+    }
+    // Grow k until the farthest found is farther than the nearest, so every tie is seen.
+    for (int k = std::min (4, tree_size);; k = std::min (2 * k, tree_size)) {
+      tree.nearestKSearch (shape.vertices[v], k, found, squared);
+      if (squared.back () > squared.front () || k == tree_size)
+        break;
+    }
+    int best = found.front ();
+    for (std::size_t f = 1; f < found.size () && squared[f] == squared.front (); ++f)
+      best = std::min (best, found[f]);
+    row_of_vertex[v] = tree_rows[best];
+  }
+
+  // Each vertex's nearest other vertices, asked for one more than kept since the vertex
+  // itself (or a coincident one) is among the found; sorted again so ties go to the lower index.
+  const int kept = training_shape_neighbours, asked = std::min (kept + 1, n);
+  std::vector<int> neighbours (std::size_t (n) * std::size_t (kept), -1);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr vertices (new pcl::PointCloud<pcl::PointXYZ> (shape.vertices));
+  pcl::KdTreeFLANN<pcl::PointXYZ> vertex_tree;
+  vertex_tree.setInputCloud (vertices);
+  std::vector<int> order;
+  for (int v = 0; v < n; ++v) {
+    vertex_tree.nearestKSearch (shape.vertices[v], asked, found, squared);
+    order.resize (found.size ());
+    std::iota (order.begin (), order.end (), 0);
+    std::sort (order.begin (), order.end (),
+               [&] (int a, int b) { return squared[a] != squared[b] ? squared[a] < squared[b] : found[a] < found[b]; });
+    int* list = &neighbours[std::size_t (v) * std::size_t (kept)];
+    int filled = 0;
+    for (int f : order)
+      if (found[f] != v && filled < kept)
+        list[filled++] = found[f];
+  }
+
+  out.name = shape.name;
+  out.vertices = shape.vertices;
+  out.row_of_vertex = std::move (row_of_vertex);
+  out.row_vertex = shape.rows;
+  out.neighbours = std::move (neighbours);
+  out.symmetric_vertex.clear ();
+  if (!shape.symmetry_rows.empty ()) {
+    out.symmetric_vertex.resize (std::size_t (n));
+    for (int v = 0; v < n; ++v)
+      out.symmetric_vertex[v] = shape.symmetry_rows[out.row_of_vertex[v]];
+  }
+  return true;
+}
+
+}  // namespace symmatch
+}  // namespace pcl

@@ -1,0 +1,214 @@
+// The command-line programs, run as a user runs them.
+#include <pcl/symmatch/default_model.h>
+#include <pcl/symmatch/model_file.h>
+#include <pcl/symmatch/shape_io.h>
+
+#include "support/program_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iostream>
+#include <numeric>
+
+using namespace pcl::symmatch;
+using pcl::symmatch::test::TemporaryDirectory;
+
+namespace {
+
+class AppsTest : public ::testing::Test
+{
+protected:
+  void
+  SetUp () override
+  {
+    dir_ = directory_.path ();
+    ASSERT_FALSE (dir_.empty ());
+    ASSERT_EQ (run (FIGURE_APP, "-points 800 -pose 3 -symmetry " + path ("a.sym") + " " + path ("a.ply")).status, 0);
+    ASSERT_EQ (run (FIGURE_APP, "-points 800 -pose 4 " + path ("b.ply")).status, 0);
+  }
+
+  std::string
+  path (const std::string& name) const
+  {
+    return dir_ + "/" + name;
+  }
+
+  test::RunResult
+  run (const std::string& program, const std::string& args) const
+  {
+    return test::runProgram (program, args, dir_);
+  }
+
+  void
+  expectFailure (const std::string& program, const std::string& args, const std::string& reason) const
+  {
+    test::expectOneLineFailure (run (program, args), reason, args);
+  }
+
+  TemporaryDirectory directory_{"test_apps"};
+  std::string dir_;
+  const std::string synthetic_model_ = std::string ("-model ") + SYNTHETIC_MODEL + " ";
+};
+
+std::vector<int>
+readMap (const std::string& path)
+{
+  std::vector<int> map;
+  std::string error;
+  EXPECT_TRUE (loadIndexMap (path, map, error)) << error;
+  return map;
+}
+
+}  // namespace
+
+TEST_F (AppsTest, MatchWritesMapAndPicture)
+{
+  ASSERT_FALSE (getDefaultModelPath ().empty ());
+  const test::RunResult result = run (MATCH_APP, synthetic_model_ + "-map " + path ("ab.map") + " -colored " +
+                                                     path ("ab.ply") + " " + path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  const std::vector<int> map = readMap (path ("ab.map"));
+  ASSERT_EQ (map.size (), 800u);
+  pcl::PointCloud<pcl::PointXYZ> target, picture;
+  std::string error;
+  ASSERT_TRUE (loadShape (path ("b.ply"), target, error));
+  ASSERT_TRUE (loadShape (path ("ab.ply"), picture, error));
+  EXPECT_EQ (picture.size (), 1600u);
+  // The synthetic model knows these figures: matches land near the true point (the identity).
+  double total = 0;
+  for (int i = 0; i < 800; ++i) {
+    ASSERT_GE (map[i], 0);
+    total += (target[map[i]].getVector3fMap () - target[i].getVector3fMap ()).norm ();
+  }
+  EXPECT_LT (total / 800, 0.1) << "mean distance to the true match, in figure heights";
+}
+
+TEST_F (AppsTest, SymmetryWritesMapAndPicture)
+{
+  const test::RunResult result = run (SYMMETRY_APP, synthetic_model_ + "-map " + path ("a.map") + " -colored " +
+                                                        path ("a_sym.ply") + " " + path ("a.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  const std::vector<int> map = readMap (path ("a.map")), truth = readMap (path ("a.sym"));
+  ASSERT_EQ (map.size (), 800u);
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string error;
+  ASSERT_TRUE (loadShape (path ("a.ply"), cloud, error));
+  double total = 0;
+  for (int i = 0; i < 800; ++i)
+    total += (cloud[map[i]].getVector3fMap () - cloud[truth[i]].getVector3fMap ()).norm ();
+  EXPECT_LT (total / 800, 0.1) << "mean distance to the true mirror point, in figure heights";
+  EXPECT_EQ (run (SYMMETRY_APP, "-axis y " + path ("a.ply")).status, 0);
+  EXPECT_EQ (run (SYMMETRY_APP, "-truth " + path ("a.sym") + " " + path ("a.ply")).status, 0);
+}
+
+TEST_F (AppsTest, SymmetryAndMatchDefaultToTheirOwnModels)
+{
+  const std::string match_model = getDefaultModelPath (), symmetry_model = getDefaultSymmetryModelPath ();
+  ASSERT_FALSE (symmetry_model.empty ());
+  ASSERT_NE (symmetry_model, match_model);
+  test::RunResult result = run (SYMMETRY_APP, path ("a.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("model " + symmetry_model + ":"), std::string::npos) << result.output;
+  result = run (MATCH_APP, path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("model " + match_model + ":"), std::string::npos) << result.output;
+}
+
+TEST_F (AppsTest, ZoomOutRefinesMatchAndSymmetry)
+{
+  pcl::PointCloud<pcl::PointXYZ> a, b;
+  std::string error;
+  ASSERT_TRUE (loadShape (path ("a.ply"), a, error));
+  ASSERT_TRUE (loadShape (path ("b.ply"), b, error));
+  std::ofstream identity (path ("ab.truth"));
+  for (int i = 0; i < 800; ++i)
+    identity << i << "\n";
+  identity.close ();
+  // The mean distance to the true match (the identity) or mirror point, in figure heights.
+  auto mean = [] (const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<int>& map,
+                  const std::vector<int>& truth) {
+    double total = 0;
+    for (std::size_t i = 0; i < map.size (); ++i)
+      total += (cloud[map[i]].getVector3fMap () - cloud[truth[i]].getVector3fMap ()).norm ();
+    return total / static_cast<double> (map.size ());
+  };
+  std::vector<int> truth (800);
+  std::iota (truth.begin (), truth.end (), 0);
+
+  test::RunResult result =
+      run (MATCH_APP, synthetic_model_ + "-map " + path ("plain.map") + " " + path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  result = run (MATCH_APP, synthetic_model_ + "-zoomout -truth " + path ("ab.truth") + " -map " + path ("zo.map") +
+                               " " + path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  const std::vector<int> refined = readMap (path ("zo.map"));
+  ASSERT_EQ (refined.size (), 800u);
+  const double plain_error = mean (b, readMap (path ("plain.map")), truth), refined_error = mean (b, refined, truth);
+  // Measured: 0.019 -> 0.0058 (1.5 % -> 0.45 % of the diagonal); symmetry (k 10-60) 0.022 -> 0.0081.
+  EXPECT_LT (refined_error, 0.7 * plain_error);
+
+  const std::vector<int> mirror = readMap (path ("a.sym"));
+  result = run (SYMMETRY_APP, synthetic_model_ + "-map " + path ("plain.sym") + " " + path ("a.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  result = run (SYMMETRY_APP, synthetic_model_ + "-zoomout -zoomout_k0 10 -zoomout_k1 60 -zoomout_step 10 -truth " +
+                                  path ("a.sym") + " -map " + path ("zo.sym") + " " + path ("a.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  const double plain_symmetry = mean (a, readMap (path ("plain.sym")), mirror);
+  const double refined_symmetry = mean (a, readMap (path ("zo.sym")), mirror);
+  std::cout << "figures of 800 points, mean error without and with ZoomOut: match " << plain_error << " -> "
+            << refined_error << ", symmetry " << plain_symmetry << " -> " << refined_symmetry << "\n";
+  EXPECT_LT (refined_symmetry, 0.7 * plain_symmetry);
+}
+
+TEST_F (AppsTest, HelpExitsCleanly)
+{
+  for (const char* app : {MATCH_APP, SYMMETRY_APP, FIGURE_APP})
+    EXPECT_EQ (run (app, "-h").status, 0) << app;
+}
+
+TEST_F (AppsTest, BadInputGivesOneLineAndNonZeroExit)
+{
+  const std::string a = path ("a.ply"), b = path ("b.ply");
+  std::ofstream (path ("empty.ply")).close ();
+  std::ofstream (path ("junk.pcd")) << "\x7f\x01binary junk\x02\x03";
+  std::ofstream (path ("cloud.xyz")) << "1 2 3\n";
+  // A model of the wrong kind: 8-dimensional descriptors where the programs use 20.
+  EmbeddingModel small (PointNetConfig{{8}, {}, {8}, 8});
+  std::string error;
+  ASSERT_TRUE (saveModel (small, path ("k8.model"), error)) << error;
+
+  expectFailure (MATCH_APP, a + " " + path ("missing.ply"), "missing.ply");
+  expectFailure (MATCH_APP, a + " " + path ("empty.ply"), "empty.ply");
+  expectFailure (MATCH_APP, path ("junk.pcd") + " " + b, "junk.pcd");
+  expectFailure (MATCH_APP, path ("cloud.xyz") + " " + b, "cloud.xyz");
+  expectFailure (MATCH_APP, a, "expected a source and a target");
+  expectFailure (MATCH_APP, "-bogus 1 " + a + " " + b, "unknown option -bogus");
+  expectFailure (MATCH_APP, a + " " + b + " -map", "needs a value");
+  expectFailure (MATCH_APP, "-model " + a + " " + a + " " + b, "not a pcl_symmatch model file");
+  expectFailure (MATCH_APP, "-model " + path ("k8.model") + " " + a + " " + b, "20-dimensional");
+  expectFailure (MATCH_APP, "-model " + path ("none.model") + " " + a + " " + b, "none.model");
+  expectFailure (MATCH_APP, "-max_distance -2 " + a + " " + b, "-max_distance");
+  expectFailure (MATCH_APP, "-map " + path ("no/dir/map.txt") + " " + a + " " + b, "no/dir");
+
+  expectFailure (SYMMETRY_APP, path ("missing.ply"), "missing.ply");
+  expectFailure (SYMMETRY_APP, path ("empty.ply"), "empty.ply");
+  expectFailure (SYMMETRY_APP, "-axis w " + a, "-axis");
+  expectFailure (SYMMETRY_APP, "-model " + path ("k8.model") + " " + a, "20-dimensional");
+  expectFailure (SYMMETRY_APP, "-frobnicate " + a, "unknown option");
+  expectFailure (SYMMETRY_APP, a + " " + b, "expected one shape");
+  std::ofstream (path ("short.txt")) << "0\n1\n";
+  expectFailure (SYMMETRY_APP, "-truth " + path ("short.txt") + " " + a, "2 entries");
+  expectFailure (MATCH_APP, "-truth " + path ("missing.txt") + " " + a + " " + b, "missing.txt");
+
+  expectFailure (MATCH_APP, "-zoomout -zoomout_k1 10 " + a + " " + b, "-zoomout_k1 (10) must be at least");
+  expectFailure (MATCH_APP, "-zoomout -zoomout_k1 many " + a + " " + b, "-zoomout_k1 must be a whole number");
+  expectFailure (MATCH_APP, "-zoomout -zoomout_k1 800 " + a + " " + b, "fewer than the points");
+  expectFailure (MATCH_APP, "-zoomout_k1 50 " + a + " " + b, "-zoomout_k1 needs -zoomout");
+  expectFailure (SYMMETRY_APP, "-zoomout -zoomout_step 0 " + a, "-zoomout_step must be at least 1");
+  expectFailure (SYMMETRY_APP, "-zoomout -zoomout_k0 -3 " + a, "-zoomout_k0");
+  expectFailure (SYMMETRY_APP, "-zoomout " + a + " -zoomout_k1", "needs a value");
+
+  expectFailure (FIGURE_APP, "-points 0 " + path ("f.ply"), "-points");
+  expectFailure (FIGURE_APP, "", "expected one output file");
+}

@@ -1,0 +1,177 @@
+#include <pcl/symmatch/data/synthetic_figure.h>
+#include <pcl/symmatch/embedding_correspondence_estimation.h>
+#include <pcl/symmatch/symmetry_estimation.h>
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+using namespace pcl::symmatch;
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+namespace {
+
+EmbeddingModel::ConstPtr
+smallModel (int k = 20)
+{
+  const PointNetConfig config{{16, 32}, {16}, {32}, k};
+  const auto model = std::make_shared<EmbeddingModel> (config);
+  model->getNetwork ().initialize (3);
+  return model;
+}
+
+Cloud::Ptr
+figure (std::uint64_t pose, int points = 600)
+{
+  const SyntheticFigure shape (FigureProportions (), std::size_t (points), 5);
+  const auto cloud = std::make_shared<Cloud> ();
+  shape.computeCloud (pose == 0 ? FigurePose () : FigurePose::randomPose (pose), *cloud);
+  return cloud;
+}
+
+// The nearest target descriptor of each source descriptor, by brute force.
+std::vector<int>
+bruteForce (const pcl::PointCloud<pcl::SymmatchSignature20>& source,
+            const pcl::PointCloud<pcl::SymmatchSignature20>& target)
+{
+  const auto map = [] (const pcl::SymmatchSignature20& p) {
+    return Eigen::Map<const Eigen::Matrix<float, 20, 1>> (p.descriptor);
+  };
+  std::vector<int> nearest (source.size ());
+  for (std::size_t i = 0; i < source.size (); ++i) {
+    float best = std::numeric_limits<float>::max ();
+    for (std::size_t j = 0; j < target.size (); ++j) {
+      const float d = (map (source[i]) - map (target[j])).squaredNorm ();
+      if (d < best) {
+        best = d;
+        nearest[i] = int (j);
+      }
+    }
+  }
+  return nearest;
+}
+
+}  // namespace
+
+TEST (EmbeddingCorrespondenceEstimation, MatchesAreNearestDescriptors)
+{
+  EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
+  ASSERT_TRUE (matcher.setModel (smallModel ()));
+  matcher.setNumberOfThreads (2);
+  matcher.setInputSource (figure (1));
+  matcher.setInputTarget (figure (2));
+  pcl::Correspondences correspondences;
+  ASSERT_TRUE (matcher.compute (correspondences));
+  ASSERT_EQ (correspondences.size (), 600u);
+  const std::vector<int> expected = bruteForce (matcher.getSourceDescriptors (), matcher.getTargetDescriptors ());
+  const std::vector<int> map = toIndexMap (correspondences, 600);
+  int agree = 0;
+  for (int i = 0; i < 600; ++i)
+    agree += map[i] == expected[i];
+  EXPECT_GE (agree, 598);  // exact ties may resolve either way
+}
+
+TEST (EmbeddingCorrespondenceEstimation, ReciprocalAndDistanceLimit)
+{
+  EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
+  ASSERT_TRUE (matcher.setModel (smallModel ()));
+  matcher.setInputSource (figure (1));
+  matcher.setInputTarget (figure (2));
+  pcl::Correspondences all, mutual, near;
+  ASSERT_TRUE (matcher.compute (all));
+  matcher.setReciprocal (true);
+  ASSERT_TRUE (matcher.compute (mutual));
+  EXPECT_LT (mutual.size (), all.size ());
+  const std::vector<int> backward = bruteForce (matcher.getTargetDescriptors (), matcher.getSourceDescriptors ());
+  for (const auto& c : mutual)
+    EXPECT_EQ (backward[c.index_match], c.index_query);
+
+  matcher.setReciprocal (false);
+  std::vector<float> distances;
+  for (const auto& c : all)
+    distances.push_back (c.distance);
+  std::nth_element (distances.begin (), distances.begin () + 300, distances.end ());
+  const float limit = std::sqrt (distances[300]);  // distances are squared
+  matcher.setMaxDescriptorDistance (limit);
+  ASSERT_TRUE (matcher.compute (near));
+  EXPECT_GT (near.size (), 250u);
+  EXPECT_LT (near.size (), 350u);
+  for (const auto& c : near)
+    EXPECT_LE (c.distance, limit * limit * 1.0001f);
+}
+
+TEST (EmbeddingCorrespondenceEstimation, NonFinitePointsGetNoMatch)
+{
+  const auto source = figure (1);
+  (*source)[7].x = std::numeric_limits<float>::quiet_NaN ();
+  EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
+  ASSERT_TRUE (matcher.setModel (smallModel ()));
+  matcher.setInputSource (source);
+  matcher.setInputTarget (figure (2));
+  pcl::Correspondences correspondences;
+  ASSERT_TRUE (matcher.compute (correspondences));
+  EXPECT_EQ (correspondences.size (), 599u);
+  EXPECT_EQ (toIndexMap (correspondences, 600)[7], -1);
+}
+
+TEST (EmbeddingCorrespondenceEstimation, RefusesWhatItCannotUse)
+{
+  EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
+  pcl::Correspondences correspondences;
+  EXPECT_FALSE (matcher.compute (correspondences));  // no model
+  EXPECT_FALSE (matcher.setModel (smallModel (8)));  // 8-d model, 20-d descriptor
+  EXPECT_FALSE (matcher.loadModel ("/nonexistent/model.bin"));
+  ASSERT_TRUE (matcher.setModel (smallModel ()));
+  EXPECT_FALSE (matcher.compute (correspondences));  // no clouds
+  matcher.setInputSource (figure (1));
+  matcher.setInputTarget (std::make_shared<Cloud> ());
+  EXPECT_FALSE (matcher.compute (correspondences));  // an empty target
+  EXPECT_TRUE (correspondences.empty ());
+}
+
+TEST (SymmetryEstimation, MirrorSymmetricCloudGivesTheTrueSymmetry)
+{
+  // In the rest pose the figure is its own mirror image: the reflected cloud holds the same
+  // points in another order, so with any model each point's descriptor reappears at its
+  // mirror point, and the estimate is the true symmetry.
+  const SyntheticFigure shape (FigureProportions (), 600, 5);
+  const auto cloud = std::make_shared<Cloud> ();
+  shape.computeCloud (FigurePose (), *cloud);
+  SymmetryEstimation<pcl::PointXYZ> symmetry;
+  ASSERT_TRUE (symmetry.setModel (smallModel ()));
+  symmetry.setInputCloud (cloud);
+  pcl::Correspondences correspondences;
+  std::vector<int> self_map;
+  ASSERT_TRUE (symmetry.compute (correspondences, self_map));
+  ASSERT_EQ (self_map.size (), 600u);
+  int right = 0;
+  for (int i = 0; i < 600; ++i)
+    right += self_map[i] == shape.getSymmetry ()[i];
+  EXPECT_GE (right, 594);
+
+  // The same figure lying along y, its mirror axis: reflect along y.
+  const auto turned = std::make_shared<Cloud> (*cloud);
+  for (auto& p : turned->points)
+    std::swap (p.x, p.y);
+  EXPECT_FALSE (symmetry.setAxis (3));
+  ASSERT_TRUE (symmetry.setAxis (1));
+  symmetry.setInputCloud (turned);
+  ASSERT_TRUE (symmetry.compute (correspondences, self_map));
+  right = 0;
+  for (int i = 0; i < 600; ++i)
+    right += self_map[i] == shape.getSymmetry ()[i];
+  EXPECT_GE (right, 594);
+}
+
+TEST (SymmetryEstimation, RefusesWhatItCannotUse)
+{
+  SymmetryEstimation<pcl::PointXYZ> symmetry;
+  pcl::Correspondences correspondences;
+  std::vector<int> self_map;
+  EXPECT_FALSE (symmetry.compute (correspondences, self_map));  // no cloud
+  ASSERT_TRUE (symmetry.setModel (smallModel ()));
+  const auto nan_cloud = std::make_shared<Cloud> (3, 1, pcl::PointXYZ (std::numeric_limits<float>::quiet_NaN (), 0, 0));
+  symmetry.setInputCloud (nan_cloud);
+  EXPECT_FALSE (symmetry.compute (correspondences, self_map));
+  EXPECT_TRUE (self_map.empty ());
+}

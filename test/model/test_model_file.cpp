@@ -1,0 +1,504 @@
+#include "common/random.h"
+#include <pcl/symmatch/model_file.h>
+
+#include "support/temporary_directory.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <sys/resource.h>
+#include <sys/stat.h>
+
+using namespace pcl::symmatch;
+using pcl::symmatch::test::TemporaryDirectory;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Offsets in the file of the small model below (see doc/model_format.md).
+constexpr std::size_t kVersionAt = 8, kHeaderSizeAt = 12, kPointCountAt = 16, kPointWidthsAt = 20, kGlobalWidthsAt = 32,
+                      kHeadWidthsAt = 40, kEmbeddingAt = 48, kModeAt = 52, kRmsAt = 56, kParameterCountAt = 60,
+                      kParametersAt = 68;
+
+/** \brief Bitwise CRC-32 (IEEE), written independently of the library's table version. */
+std::uint32_t
+referenceCrc32 (const std::string& bytes, std::size_t size)
+{
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < size; ++i) {
+    crc ^= static_cast<unsigned char> (bytes[i]);
+    for (int bit = 0; bit < 8; ++bit)
+      crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return ~crc;
+}
+
+std::uint32_t
+getU32 (const std::string& bytes, std::size_t at)
+{
+  std::uint32_t value = 0;
+  for (int i = 0; i < 4; ++i)
+    value |= std::uint32_t (static_cast<unsigned char> (bytes[at + i])) << (8 * i);
+  return value;
+}
+
+std::uint64_t
+getU64 (const std::string& bytes, std::size_t at)
+{
+  return getU32 (bytes, at) | (std::uint64_t (getU32 (bytes, at + 4)) << 32);
+}
+
+void
+putU32 (std::string& bytes, std::size_t at, std::uint32_t value)
+{
+  for (int i = 0; i < 4; ++i)
+    bytes[at + i] = static_cast<char> (value >> (8 * i));
+}
+
+void
+putF32 (std::string& bytes, std::size_t at, float value)
+{
+  std::uint32_t bits;
+  std::memcpy (&bits, &value, sizeof bits);
+  putU32 (bytes, at, bits);
+}
+
+/** \brief Recomputes the trailing CRC so that a deliberate edit reaches the later checks. */
+void
+fixChecksum (std::string& bytes)
+{
+  putU32 (bytes, bytes.size () - 4, referenceCrc32 (bytes, bytes.size () - 4));
+}
+
+std::string
+readFile (const std::string& path)
+{
+  std::ifstream in (path, std::ios::binary);
+  return std::string (std::istreambuf_iterator<char> (in), std::istreambuf_iterator<char> ());
+}
+
+void
+writeFile (const std::string& path, const std::string& bytes)
+{
+  std::ofstream (path, std::ios::binary).write (bytes.data (), std::streamsize (bytes.size ()));
+}
+
+Eigen::MatrixXf
+randomCloud (Random& random, int points, float offset)
+{
+  Eigen::MatrixXf cloud (points, 3);
+  for (int i = 0; i < points; ++i)
+    for (int c = 0; c < 3; ++c)
+      cloud (i, c) = float (random.uniform (-1.0, 1.0)) + offset;
+  return cloud;
+}
+
+void
+expectSameModel (const EmbeddingModel& a, const EmbeddingModel& b)
+{
+  EXPECT_EQ (a.getNetwork ().getConfig (), b.getNetwork ().getConfig ());
+  EXPECT_EQ (a.getNormalization (), b.getNormalization ());
+  const auto& pa = a.getNetwork ().getParameters ();
+  const auto& pb = b.getNetwork ().getParameters ();
+  const auto& ba = a.getNetwork ().getBuffers ();
+  const auto& bb = b.getNetwork ().getBuffers ();
+  ASSERT_EQ (pa.size (), pb.size ());
+  ASSERT_EQ (ba.size (), bb.size ());
+  EXPECT_EQ (0, std::memcmp (pa.data (), pb.data (), pa.size () * sizeof (float)));
+  EXPECT_EQ (0, std::memcmp (ba.data (), bb.data (), ba.size () * sizeof (float)));
+}
+
+class ModelFileTest : public ::testing::Test
+{
+protected:
+  void
+  SetUp () override
+  {
+    dir_ = directory_.path ();
+    ASSERT_FALSE (dir_.empty ());
+    path_ = dir_ + "/model.bin";
+
+    const PointNetConfig config{{8, 16}, {8}, {16, 8}, 4};
+    InputNormalization normalization;
+    normalization.target_rms = 0.75f;
+    model_ = std::make_shared<EmbeddingModel> (config, normalization);
+    model_->getNetwork ().initialize (42);
+    // A training pass makes the running statistics differ from their initial 0 and 1.
+    Random random (7);
+    const Eigen::MatrixXf batch = randomCloud (random, 40, 0.0f);
+    PointNet<float>::Tape tape;
+    ASSERT_TRUE (model_->getNetwork ().forward (batch, {0, 17, 40}, tape));
+    bytes_ = serializeModel (*model_);
+    parameters_ = model_->getNetwork ().getParameters ().size ();
+    buffers_at_ = kParametersAt + 4 * parameters_ + 8;
+  }
+
+  /** \brief deserializeModel must fail with a one-line reason; returns it. */
+  std::string
+  rejection (const std::string& bytes)
+  {
+    std::string error;
+    EXPECT_EQ (nullptr, deserializeModel (bytes, error));
+    EXPECT_FALSE (error.empty ());
+    EXPECT_EQ (std::string::npos, error.find ('\n'));
+    return error;
+  }
+
+  TemporaryDirectory directory_{"test_model_file"};
+  std::string dir_, path_;
+  EmbeddingModel::Ptr model_;
+  std::string bytes_;
+  std::size_t parameters_ = 0, buffers_at_ = 0;
+};
+
+}  // namespace
+
+TEST_F (ModelFileTest, RoundTripIsBitExact)
+{
+  const PointNet<float> fresh (model_->getNetwork ().getConfig ());
+  ASSERT_NE (fresh.getBuffers (), model_->getNetwork ().getBuffers ()) << "running statistics were not updated";
+
+  std::string error;
+  ASSERT_TRUE (saveModel (*model_, path_, error)) << error;
+  EXPECT_EQ (bytes_, readFile (path_));
+  const EmbeddingModel::Ptr loaded = loadModel (path_, error);
+  ASSERT_NE (nullptr, loaded) << error;
+  expectSameModel (*model_, *loaded);
+
+  Random random (11);
+  const Eigen::MatrixXf cloud = randomCloud (random, 30, 5.0f);
+  Eigen::MatrixXf expected, actual;
+  ASSERT_TRUE (model_->embed (cloud, expected));
+  ASSERT_TRUE (loaded->embed (cloud, actual));
+  ASSERT_EQ (expected.rows (), actual.rows ());
+  ASSERT_EQ (expected.cols (), actual.cols ());
+  EXPECT_EQ (0, std::memcmp (expected.data (), actual.data (), std::size_t (expected.size ()) * sizeof (float)));
+}
+
+TEST_F (ModelFileTest, DefaultArchitectureRoundTrips)
+{
+  EmbeddingModel model;
+  model.getNetwork ().initialize (3);
+  model.setNormalization ({InputNormalization::Mode::NONE, 2.5f});
+  std::string error;
+  ASSERT_TRUE (saveModel (model, path_, error)) << error;
+  const EmbeddingModel::Ptr loaded = loadModel (path_, error);
+  ASSERT_NE (nullptr, loaded) << error;
+  EXPECT_EQ (PointNetConfig (), loaded->getNetwork ().getConfig ());
+  expectSameModel (model, *loaded);
+}
+
+TEST_F (ModelFileTest, LayoutMatchesTheDocumentation)
+{
+  ASSERT_EQ (0xCBF43926u, referenceCrc32 ("123456789", 9));  // the CRC-32 check value
+  const std::size_t buffers = model_->getNetwork ().getBuffers ().size ();
+  ASSERT_EQ (60 + 20 + 4 * parameters_ + 4 * buffers, bytes_.size ());
+  EXPECT_EQ ("SYMMATCH", bytes_.substr (0, 8));
+  EXPECT_EQ (1u, getU32 (bytes_, kVersionAt));
+  EXPECT_EQ (60u, getU32 (bytes_, kHeaderSizeAt));
+  EXPECT_EQ (2u, getU32 (bytes_, kPointCountAt));
+  EXPECT_EQ (8u, getU32 (bytes_, kPointWidthsAt));
+  EXPECT_EQ (16u, getU32 (bytes_, kPointWidthsAt + 4));
+  EXPECT_EQ (1u, getU32 (bytes_, kGlobalWidthsAt - 4));
+  EXPECT_EQ (8u, getU32 (bytes_, kGlobalWidthsAt));
+  EXPECT_EQ (2u, getU32 (bytes_, kHeadWidthsAt - 4));
+  EXPECT_EQ (16u, getU32 (bytes_, kHeadWidthsAt));
+  EXPECT_EQ (8u, getU32 (bytes_, kHeadWidthsAt + 4));
+  EXPECT_EQ (4u, getU32 (bytes_, kEmbeddingAt));
+  EXPECT_EQ (1u, getU32 (bytes_, kModeAt));
+  EXPECT_EQ (0x3F400000u, getU32 (bytes_, kRmsAt));  // 0.75f
+  EXPECT_EQ (parameters_, getU64 (bytes_, kParameterCountAt));
+  std::uint32_t first_bits;
+  std::memcpy (&first_bits, model_->getNetwork ().getParameters ().data (), 4);
+  EXPECT_EQ (first_bits, getU32 (bytes_, kParametersAt));
+  EXPECT_EQ (buffers, getU64 (bytes_, buffers_at_ - 8));
+  EXPECT_EQ (referenceCrc32 (bytes_, bytes_.size () - 4), getU32 (bytes_, bytes_.size () - 4));
+}
+
+TEST_F (ModelFileTest, MissingFileIsRejected)
+{
+  std::string error;
+  EXPECT_EQ (nullptr, loadModel (dir_ + "/absent.bin", error));
+  EXPECT_NE (std::string::npos, error.find ("No such file")) << error;
+  EXPECT_NE (std::string::npos, error.find ("absent.bin")) << error;
+}
+
+TEST_F (ModelFileTest, DirectoryIsRejected)
+{
+  std::string error;
+  EXPECT_EQ (nullptr, loadModel (dir_, error));
+  EXPECT_NE (std::string::npos, error.find ("cannot read")) << error;
+}
+
+TEST_F (ModelFileTest, EmptyFileIsRejected)
+{
+  writeFile (path_, "");
+  std::string error;
+  EXPECT_EQ (nullptr, loadModel (path_, error));
+  EXPECT_NE (std::string::npos, error.find ("empty")) << error;
+}
+
+TEST_F (ModelFileTest, EveryTruncationIsRejected)
+{
+  for (std::size_t size = 1; size < bytes_.size (); ++size) {
+    const std::string error = rejection (bytes_.substr (0, size));
+    EXPECT_NE (std::string::npos, error.find ("truncated")) << "at " << size << ": " << error;
+  }
+  writeFile (path_, bytes_.substr (0, bytes_.size () - 1));
+  std::string error;
+  EXPECT_EQ (nullptr, loadModel (path_, error));
+  EXPECT_NE (std::string::npos, error.find ("truncated")) << error;
+}
+
+TEST_F (ModelFileTest, EveryFlippedByteIsRejected)
+{
+  for (unsigned char mask : {0x01, 0x80, 0xFF})
+    for (std::size_t at = 0; at < bytes_.size (); ++at) {
+      std::string bytes = bytes_;
+      bytes[at] = static_cast<char> (bytes[at] ^ mask);
+      const std::string error = rejection (bytes);
+      if (at < kVersionAt) {
+        EXPECT_NE (std::string::npos, error.find ("not a pcl_symmatch model file")) << at << ": " << error;
+      }
+      else if (at < kHeaderSizeAt) {
+        EXPECT_NE (std::string::npos, error.find ("version")) << at << ": " << error;
+      }
+      else if (at >= kParametersAt && at < buffers_at_ - 8) {
+        // Value fields fail the checksum; length fields may fail the structure first.
+        EXPECT_NE (std::string::npos, error.find ("checksum")) << at << ": " << error;
+      }
+    }
+}
+
+TEST_F (ModelFileTest, WrongMagicIsRejected)
+{
+  std::string bytes = bytes_;
+  bytes[3] = 'X';
+  EXPECT_NE (std::string::npos, rejection (bytes).find ("not a pcl_symmatch model file"));
+  writeFile (path_, "ply\nformat ascii 1.0\n");
+  std::string error;
+  EXPECT_EQ (nullptr, loadModel (path_, error));
+  EXPECT_NE (std::string::npos, error.find ("not a pcl_symmatch model file")) << error;
+}
+
+TEST_F (ModelFileTest, NewerVersionIsRejected)
+{
+  std::string bytes = bytes_;
+  putU32 (bytes, kVersionAt, 2);
+  fixChecksum (bytes);
+  const std::string error = rejection (bytes);
+  EXPECT_NE (std::string::npos, error.find ("model format version 2, this build reads 1")) << error;
+}
+
+TEST_F (ModelFileTest, ChecksumMismatchIsReported)
+{
+  std::string bytes = bytes_;
+  putU32 (bytes, bytes.size () - 4, getU32 (bytes, bytes.size () - 4) + 1);
+  EXPECT_NE (std::string::npos, rejection (bytes).find ("corrupted (checksum mismatch)"));
+}
+
+TEST_F (ModelFileTest, InvalidArchitectureIsRejected)
+{
+  const struct
+  {
+    std::size_t at;
+    std::uint32_t value;
+    const char* reason;
+  } cases[] = {{kPointWidthsAt, 0, "per-point width 0 is outside"},
+               {kPointWidthsAt + 4, 100000, "per-point width 100000 is outside"},
+               {kGlobalWidthsAt, 0xFFFFFFFFu, "global width 4294967295 is outside"},
+               {kHeadWidthsAt, 65537, "head width 65537 is outside"},
+               {kEmbeddingAt, 0, "embedding size 0 is outside"},
+               {kPointCountAt, 65, "at most 64"},
+               {kPointCountAt, 0xFFFFFFFFu, "at most 64"}};
+  for (const auto& c : cases) {
+    std::string bytes = bytes_;
+    putU32 (bytes, c.at, c.value);
+    fixChecksum (bytes);
+    const std::string error = rejection (bytes);
+    EXPECT_NE (std::string::npos, error.find (c.reason)) << error;
+  }
+}
+
+TEST_F (ModelFileTest, HugeValidArchitectureIsRejectedBeforeAllocating)
+{
+  // Valid widths whose network would need hundreds of gigabytes: the counts give it away.
+  std::string bytes = bytes_;
+  for (std::size_t at :
+       {kPointWidthsAt, kPointWidthsAt + 4, kGlobalWidthsAt, kHeadWidthsAt, kHeadWidthsAt + 4, kEmbeddingAt})
+    putU32 (bytes, at, 65536);
+  fixChecksum (bytes);
+  const std::string error = rejection (bytes);
+  EXPECT_NE (std::string::npos, error.find ("parameter count")) << error;
+}
+
+TEST_F (ModelFileTest, CountsNotMatchingTheArchitectureAreRejected)
+{
+  std::string bytes = bytes_;
+  putU32 (bytes, kEmbeddingAt, 5);
+  fixChecksum (bytes);
+  EXPECT_NE (std::string::npos, rejection (bytes).find ("parameter count"));
+
+  // One parameter fewer: the file stays self-consistent, the architecture does not.
+  bytes = bytes_;
+  bytes.erase (kParametersAt, 4);
+  putU32 (bytes, kParameterCountAt, std::uint32_t (parameters_ - 1));
+  fixChecksum (bytes);
+  EXPECT_NE (std::string::npos, rejection (bytes).find ("parameter count"));
+
+  bytes = bytes_;
+  putU32 (bytes, kParameterCountAt, std::uint32_t (parameters_ + 1000));
+  fixChecksum (bytes);
+  EXPECT_NE (std::string::npos, rejection (bytes).find ("truncated"));
+
+  bytes = bytes_;
+  putU32 (bytes, kHeaderSizeAt, 64);
+  fixChecksum (bytes);
+  EXPECT_NE (std::string::npos, rejection (bytes).find ("header size"));
+}
+
+TEST_F (ModelFileTest, NonFiniteValuesAreRejected)
+{
+  std::string bytes = bytes_;
+  putF32 (bytes, kParametersAt + 4 * 10, std::numeric_limits<float>::quiet_NaN ());
+  fixChecksum (bytes);
+  EXPECT_NE (std::string::npos, rejection (bytes).find ("parameter 10 is not finite"));
+
+  bytes = bytes_;
+  putF32 (bytes, buffers_at_ + 4 * 3, std::numeric_limits<float>::infinity ());
+  fixChecksum (bytes);
+  EXPECT_NE (std::string::npos, rejection (bytes).find ("not finite"));
+}
+
+TEST_F (ModelFileTest, NegativeRunningVarianceIsRejected)
+{
+  // The first layer (width 8) stores 8 means, then 8 variances.
+  std::string bytes = bytes_;
+  putF32 (bytes, buffers_at_ + 4 * 8, -1.0f);
+  fixChecksum (bytes);
+  EXPECT_NE (std::string::npos, rejection (bytes).find ("variance 8 is negative"));
+
+  // A negative mean is fine.
+  bytes = bytes_;
+  putF32 (bytes, buffers_at_, -1.0f);
+  fixChecksum (bytes);
+  std::string error;
+  EXPECT_NE (nullptr, deserializeModel (bytes, error)) << error;
+}
+
+TEST_F (ModelFileTest, InvalidNormalizationIsRejected)
+{
+  std::string bytes = bytes_;
+  putU32 (bytes, kModeAt, 7);
+  fixChecksum (bytes);
+  EXPECT_NE (std::string::npos, rejection (bytes).find ("mode 7"));
+  for (float rms : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN ()}) {
+    bytes = bytes_;
+    putF32 (bytes, kRmsAt, rms);
+    fixChecksum (bytes);
+    EXPECT_NE (std::string::npos, rejection (bytes).find ("scale"));
+  }
+}
+
+TEST_F (ModelFileTest, TrailingBytesAreRejected)
+{
+  EXPECT_NE (std::string::npos, rejection (bytes_ + "junk").find ("4 trailing bytes"));
+  writeFile (path_, bytes_ + std::string (1, '\0'));
+  std::string error;
+  EXPECT_EQ (nullptr, loadModel (path_, error));
+  EXPECT_NE (std::string::npos, error.find ("trailing")) << error;
+}
+
+TEST_F (ModelFileTest, OverwriteLeavesNoTemporaryFiles)
+{
+  std::string error;
+  ASSERT_TRUE (saveModel (*model_, path_, error)) << error;
+  struct stat st;
+  ASSERT_EQ (0, ::stat (path_.c_str (), &st));
+  EXPECT_EQ (0644u, st.st_mode & 07777u);
+
+  ASSERT_EQ (0, ::chmod (path_.c_str (), 0640));
+  EmbeddingModel other (model_->getNetwork ().getConfig ());
+  other.getNetwork ().initialize (99);
+  ASSERT_TRUE (saveModel (other, path_, error)) << error;
+  ASSERT_EQ (0, ::stat (path_.c_str (), &st));
+  EXPECT_EQ (0640u, st.st_mode & 07777u);
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
+  const EmbeddingModel::Ptr loaded = loadModel (path_, error);
+  ASSERT_NE (nullptr, loaded) << error;
+  expectSameModel (other, *loaded);
+}
+
+TEST_F (ModelFileTest, SaveIntoMissingDirectoryFails)
+{
+  std::string error;
+  EXPECT_FALSE (saveModel (*model_, dir_ + "/missing/model.bin", error));
+  EXPECT_NE (std::string::npos, error.find ("No such file")) << error;
+  EXPECT_FALSE (fs::exists (dir_ + "/missing"));
+}
+
+TEST_F (ModelFileTest, SaveOverADirectoryFailsAndCleansUp)
+{
+  ASSERT_TRUE (fs::create_directory (path_));
+  std::string error;
+  EXPECT_FALSE (saveModel (*model_, path_, error));
+  EXPECT_NE (std::string::npos, error.find ("cannot replace")) << error;
+  EXPECT_TRUE (fs::is_directory (path_));
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
+}
+
+TEST_F (ModelFileTest, FailedWriteKeepsThePreviousFile)
+{
+  std::string error;
+  ASSERT_TRUE (saveModel (*model_, path_, error)) << error;
+  EmbeddingModel other (model_->getNetwork ().getConfig ());
+  other.getNetwork ().initialize (99);
+
+  // A file size limit makes the write itself fail, even as root.
+  rlimit saved;
+  ASSERT_EQ (0, ::getrlimit (RLIMIT_FSIZE, &saved));
+  rlimit limited = saved;
+  limited.rlim_cur = 1024;
+  const auto previous_handler = std::signal (SIGXFSZ, SIG_IGN);
+  ASSERT_EQ (0, ::setrlimit (RLIMIT_FSIZE, &limited));
+  const bool saved_ok = saveModel (other, path_, error);
+  ASSERT_EQ (0, ::setrlimit (RLIMIT_FSIZE, &saved));
+  std::signal (SIGXFSZ, previous_handler);
+
+  EXPECT_FALSE (saved_ok);
+  EXPECT_NE (std::string::npos, error.find ("cannot write")) << error;
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
+  const EmbeddingModel::Ptr loaded = loadModel (path_, error);
+  ASSERT_NE (nullptr, loaded) << error;
+  expectSameModel (*model_, *loaded);
+}
+
+TEST_F (ModelFileTest, UnloadableModelIsNotSaved)
+{
+  std::string error;
+  ASSERT_TRUE (saveModel (*model_, path_, error)) << error;
+  EmbeddingModel broken (model_->getNetwork ().getConfig ());
+  broken.getNetwork ().getParameters ()[5] = std::numeric_limits<float>::quiet_NaN ();
+  EXPECT_FALSE (saveModel (broken, path_, error));
+  EXPECT_NE (std::string::npos, error.find ("not finite")) << error;
+
+  EmbeddingModel bad_scale (model_->getNetwork ().getConfig (), {InputNormalization::Mode::NONE, 0.0f});
+  EXPECT_FALSE (saveModel (bad_scale, path_, error));
+  EXPECT_NE (std::string::npos, error.find ("scale")) << error;
+
+  const EmbeddingModel::Ptr loaded = loadModel (path_, error);
+  ASSERT_NE (nullptr, loaded) << error;
+  expectSameModel (*model_, *loaded);
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
+}

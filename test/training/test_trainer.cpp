@@ -1,0 +1,384 @@
+#include "common/byte_stream.h"
+#include <pcl/symmatch/data/synthetic_figure.h>
+#include <pcl/symmatch/model_file.h>
+#include <pcl/symmatch/training/checkpoint.h>
+#include <pcl/symmatch/training/trainer.h>
+
+#include "support/temporary_directory.h"
+#include "support/thread_sum.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <thread>
+
+using namespace pcl::symmatch;
+
+namespace {
+
+/** \brief A synthetic figure in a pose as a training shape: one vertex order, known mirror. */
+TrainingShape
+figureShape (const SyntheticFigure& figure, std::uint64_t pose_seed, bool with_symmetry)
+{
+  TrainingShape shape;
+  shape.name = "pose" + std::to_string (pose_seed);
+  const Eigen::MatrixXf points = figure.computePoints (FigurePose::randomPose (pose_seed, 0.6f));
+  for (Eigen::Index i = 0; i < points.rows (); ++i)
+    shape.vertices.push_back (pcl::PointXYZ (points (i, 0), points (i, 1), points (i, 2)));
+  shape.row_of_vertex.resize (points.rows ());
+  std::iota (shape.row_of_vertex.begin (), shape.row_of_vertex.end (), 0);
+  shape.row_vertex = shape.row_of_vertex;
+  if (with_symmetry)
+    shape.symmetric_vertex = figure.getSymmetry ();
+  return shape;
+}
+
+PointNetConfig
+smallNetwork ()
+{
+  PointNetConfig config;
+  config.point_widths = {16, 32};
+  config.global_widths = {32};
+  config.head_widths = {32};
+  config.embedding_size = 8;
+  return config;
+}
+
+class TrainerTest : public ::testing::Test
+{
+protected:
+  TrainerTest () : figure_ (FigureProportions (), 400, 5)
+  {
+    options_.pairs = 2;
+    options_.points = 128;
+    options_.learning_rate = 1e-3;
+    options_.seed = 7;
+    options_.threads = 2;
+  }
+
+  std::vector<TrainingShape>
+  shapes (bool with_symmetry = true) const
+  {
+    std::vector<TrainingShape> result;
+    for (std::uint64_t pose = 1; pose <= 4; ++pose)
+      result.push_back (figureShape (figure_, pose, with_symmetry));
+    return result;
+  }
+
+  /** \brief A trainer on the shapes, stepped `steps` times. */
+  std::unique_ptr<Trainer>
+  trained (int steps, const TrainerOptions& options) const
+  {
+    auto trainer = std::make_unique<Trainer> (options, smallNetwork (), InputNormalization ());
+    std::string error;
+    EXPECT_TRUE (trainer->setShapes (shapes (), error)) << error;
+    LossValues values;
+    for (int s = 0; s < steps; ++s)
+      EXPECT_TRUE (trainer->step (values, error)) << error;
+    return trainer;
+  }
+
+  SyntheticFigure figure_;
+  TrainerOptions options_;
+  test::TemporaryDirectory directory_{"test_trainer"};
+};
+
+}  // namespace
+
+TEST_F (TrainerTest, ResumedRunEqualsTheUninterruptedRunBitForBit)
+{
+  for (Objective objective : {Objective::SUP, Objective::UNSUP}) {
+    TrainerOptions options = options_;
+    options.loss.objective = objective;
+    options.loss.gamma = defaultGamma (objective);
+    options.loss.comm_rows = 32;  // the unsupervised estimator draws rows: its stream must resume too
+    const auto whole = trained (6, options);
+
+    const auto first_half = trained (3, options);
+    const std::string path = directory_.path () + "/run.checkpoint";
+    std::string error;
+    ASSERT_TRUE (saveCheckpoint (*first_half, path, error)) << error;
+    Trainer resumed (options, smallNetwork (), InputNormalization ());
+    ASSERT_TRUE (resumed.setShapes (shapes (), error)) << error;
+    ASSERT_TRUE (loadCheckpoint (resumed, path, error)) << error;
+    EXPECT_EQ (resumed.getIteration (), 3u);
+    LossValues values;
+    for (int s = 0; s < 3; ++s)
+      ASSERT_TRUE (resumed.step (values, error)) << error;
+    EXPECT_EQ (resumed.getModel ().getNetwork ().getParameters (), whole->getModel ().getNetwork ().getParameters ())
+        << objectiveName (objective);
+    EXPECT_EQ (resumed.serializeState (), whole->serializeState ()) << objectiveName (objective);
+  }
+}
+
+TEST_F (TrainerTest, DataParallelRunTakesTheStepsOfOneProcess)
+{
+  for (Objective objective : {Objective::SUP, Objective::UNSUP}) {
+    TrainerOptions options = options_;
+    options.loss.objective = objective;
+    options.loss.gamma = defaultGamma (objective);
+    options.loss.comm_rows = 32;
+    options.pairs = 3;  // split 1 + 2: the shares need not be equal
+    options.threads = 1;
+    Trainer single (options, smallNetwork (), InputNormalization ());
+    std::string error;
+    ASSERT_TRUE (single.setShapes (shapes (), error)) << error;
+    LossValues single_values;
+    ASSERT_TRUE (single.step (single_values, error)) << error;
+    const double single_losses[1] = {single_values.total};
+    double losses[2] = {0, 0};
+
+    test::ThreadSum<float> sum (2);
+    std::vector<std::unique_ptr<Trainer>> ranks;
+    for (int rank = 0; rank < 2; ++rank) {
+      ranks.push_back (std::make_unique<Trainer> (options, smallNetwork (), InputNormalization ()));
+      ASSERT_TRUE (ranks.back ()->setShapes (shapes (), error)) << error;
+      ASSERT_TRUE (ranks.back ()->setDataParallel (
+          rank, 2, [&sum, rank] (float* values, std::size_t count) { sum.sum (rank, values, count); }, error))
+          << error;
+    }
+    std::vector<std::thread> threads;
+    for (int rank = 0; rank < 2; ++rank)
+      threads.emplace_back ([&, rank] {
+        LossValues values;
+        std::string step_error;
+        for (int s = 0; s < 4; ++s) {
+          EXPECT_TRUE (ranks[rank]->step (values, step_error)) << step_error;
+          if (s == 0)
+            losses[rank] = values.total;
+        }
+      });
+    for (std::thread& thread : threads)
+      thread.join ();
+    // Both processes hold the same model and report the losses of the whole batch. (The
+    // parameters themselves drift from the one-process run's: Adam's first steps move each
+    // by about +-lr whatever the gradient's size, so rounding-level differences in tiny
+    // gradients show up at lr scale. test_training_step compares the gradients.)
+    EXPECT_EQ (ranks[0]->getModel ().getNetwork ().getParameters (),
+               ranks[1]->getModel ().getNetwork ().getParameters ())
+        << objectiveName (objective);
+    EXPECT_EQ (ranks[0]->getModel ().getNetwork ().getBuffers (), ranks[1]->getModel ().getNetwork ().getBuffers ());
+    EXPECT_NEAR (losses[0], single_losses[0], 1e-4 * single_losses[0]) << objectiveName (objective);
+    EXPECT_EQ (losses[0], losses[1]);
+  }
+  std::string error;
+  Trainer trainer (options_, smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (trainer.setDataParallel (0, 3, {}, error));  // 2 pairs for 3 processes
+  EXPECT_FALSE (trainer.setDataParallel (2, 2, {}, error));
+}
+
+TEST_F (TrainerTest, TheLossFallsAndTheBestModelIsKept)
+{
+  Trainer trainer (options_, smallNetwork (), InputNormalization ());
+  std::string error;
+  ASSERT_TRUE (trainer.setShapes (shapes (), error)) << error;
+  double early = 0.0, late = 0.0;
+  LossValues values;
+  for (int s = 0; s < 120; ++s) {
+    ASSERT_TRUE (trainer.step (values, error)) << error;
+    if (s < 10)
+      early += values.total;
+    if (s >= 110)
+      late += values.total;
+    if (s == 59)
+      EXPECT_TRUE (trainer.recordValidation (0.5));
+  }
+  EXPECT_LT (late, 0.6 * early) << "first 10: " << early / 10 << ", last 10: " << late / 10;
+  EXPECT_FALSE (trainer.recordValidation (0.7));
+  EXPECT_EQ (trainer.getBestIteration (), 60u);
+  EXPECT_EQ (trainer.getBestError (), 0.5);
+  // The kept model is the one of iteration 60, not the current one.
+  EXPECT_NE (trainer.getBestModel ()->getNetwork ().getParameters (),
+             trainer.getModel ().getNetwork ().getParameters ());
+}
+
+TEST_F (TrainerTest, CheckpointsOfOtherRunsAndDamagedFilesAreRefused)
+{
+  const auto trainer = trained (2, options_);
+  const std::string path = directory_.path () + "/run.checkpoint";
+  std::string error;
+  ASSERT_TRUE (saveCheckpoint (*trainer, path, error)) << error;
+  EXPECT_FALSE (directory_.hasTemporaryFiles ());
+
+  TrainerOptions other = options_;
+  other.learning_rate = 2e-3;
+  Trainer different_options (other, smallNetwork (), InputNormalization ());
+  ASSERT_TRUE (different_options.setShapes (shapes (), error));
+  EXPECT_FALSE (loadCheckpoint (different_options, path, error));
+  EXPECT_NE (error.find ("other options"), std::string::npos) << error;
+
+  Trainer different_shapes (options_, smallNetwork (), InputNormalization ());
+  std::vector<TrainingShape> moved = shapes ();
+  moved[1].vertices[0].x += 0.01f;
+  ASSERT_TRUE (different_shapes.setShapes (moved, error));
+  EXPECT_FALSE (loadCheckpoint (different_shapes, path, error));
+  EXPECT_NE (error.find ("other shapes"), std::string::npos) << error;
+
+  PointNetConfig wider = smallNetwork ();
+  wider.head_widths = {48};
+  Trainer different_network (options_, wider, InputNormalization ());
+  ASSERT_TRUE (different_network.setShapes (shapes (), error));
+  EXPECT_FALSE (loadCheckpoint (different_network, path, error));
+  EXPECT_NE (error.find ("network differs"), std::string::npos) << error;
+
+  Trainer fresh (options_, smallNetwork (), InputNormalization ());
+  ASSERT_TRUE (fresh.setShapes (shapes (), error));
+  const std::string before = fresh.serializeState ();
+  std::string bytes;
+  {
+    std::ifstream in (path, std::ios::binary);
+    bytes.assign (std::istreambuf_iterator<char> (in), {});
+  }
+  for (std::size_t at : {std::size_t (3), bytes.size () / 2, bytes.size () - 1}) {
+    std::string damaged = bytes;
+    damaged[at] ^= 0x04;
+    std::ofstream (path, std::ios::binary) << damaged;
+    EXPECT_FALSE (loadCheckpoint (fresh, path, error));
+    EXPECT_NE (error.find ("checksum"), std::string::npos) << error;
+  }
+  std::ofstream (path, std::ios::binary) << bytes.substr (0, bytes.size () / 3);
+  EXPECT_FALSE (loadCheckpoint (fresh, path, error));
+  std::ofstream (path, std::ios::binary) << "xy";
+  EXPECT_FALSE (loadCheckpoint (fresh, path, error));
+  EXPECT_NE (error.find ("not a checkpoint"), std::string::npos) << error;
+  EXPECT_FALSE (loadCheckpoint (fresh, directory_.path () + "/missing", error));
+  EXPECT_NE (error.find ("cannot open"), std::string::npos) << error;
+  // None of the refusals touched the trainer.
+  EXPECT_EQ (fresh.serializeState (), before);
+}
+
+TEST_F (TrainerTest, CosineScheduleFallsFromTheLearningRateToZeroAndStops)
+{
+  TrainerOptions options = options_;
+  options.cosine_iterations = 4;
+  Trainer trainer (options, smallNetwork (), InputNormalization ());
+  std::string error;
+  ASSERT_TRUE (trainer.setShapes (shapes (), error)) << error;
+  const double expected[] = {1e-3, 1e-3 * (1 + std::sqrt (0.5)) / 2, 0.5e-3, 1e-3 * (1 - std::sqrt (0.5)) / 2, 0.0};
+  LossValues values;
+  for (int t = 0; t < 4; ++t) {
+    EXPECT_NEAR (trainer.getLearningRate (), expected[t], 1e-15) << "iteration " << t;
+    ASSERT_TRUE (trainer.step (values, error)) << error;
+  }
+  EXPECT_EQ (trainer.getLearningRate (), 0.0);
+  // Past the schedule's end the parameters stay where it left them.
+  const std::vector<float> at_end = trainer.getModel ().getNetwork ().getParameters ();
+  ASSERT_TRUE (trainer.step (values, error)) << error;
+  EXPECT_EQ (trainer.getModel ().getNetwork ().getParameters (), at_end);
+
+  // The first step is the constant schedule's; the second, at a smaller rate, is not.
+  EXPECT_EQ (trained (1, options)->getModel ().getNetwork ().getParameters (),
+             trained (1, options_)->getModel ().getNetwork ().getParameters ());
+  EXPECT_NE (trained (2, options)->getModel ().getNetwork ().getParameters (),
+             trained (2, options_)->getModel ().getNetwork ().getParameters ());
+  EXPECT_EQ (Trainer (options_, smallNetwork (), InputNormalization ()).getLearningRate (), 1e-3);
+  // A checkpoint of one schedule does not resume another.
+  EXPECT_NE (options.describe (), options_.describe ());
+}
+
+TEST_F (TrainerTest, StatesWithDamagedOptimiserMomentsAreRefused)
+{
+  const auto trainer = trained (1, options_);
+  const std::string bytes = trainer->serializeState ();
+  // Walk the state to Adam's second moment: magic, version, options, shapes key, iteration,
+  // model, optimiser step, first moment.
+  std::string error, text;
+  std::uint32_t word;
+  std::uint64_t wide;
+  std::vector<float> values;
+  ByteReader reader (bytes, error);
+  ASSERT_TRUE (reader.skip (8, "magic") && reader.u32 (word, "version") && reader.string (text, "options") &&
+               reader.u32 (word, "key") && reader.u64 (wide, "iteration") && reader.string (text, "model") &&
+               reader.u64 (wide, "step") && reader.floats (values, "first"));
+  const std::size_t second = reader.position () + 8;
+  for (float bad : {-1.0f, std::numeric_limits<float>::quiet_NaN (), std::numeric_limits<float>::infinity ()}) {
+    std::string damaged = bytes;
+    ByteWriter writer;
+    writer.f32 (bad);
+    damaged.replace (second, 4, writer.bytes ());
+    Trainer fresh (options_, smallNetwork (), InputNormalization ());
+    ASSERT_TRUE (fresh.setShapes (shapes (), error)) << error;
+    const std::string before = fresh.serializeState ();
+    EXPECT_FALSE (fresh.deserializeState (damaged, error)) << bad;
+    EXPECT_NE (error.find ("optimiser state is damaged"), std::string::npos) << error;
+    EXPECT_EQ (fresh.serializeState (), before);
+    EXPECT_TRUE (fresh.deserializeState (bytes, error)) << error;
+  }
+}
+
+TEST_F (TrainerTest, ObjectivesThatNeedSymmetryRefuseShapesWithoutIt)
+{
+  std::string error;
+  Trainer supervised (options_, smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (supervised.setShapes (shapes (false), error));
+  EXPECT_NE (error.find ("needs symmetry"), std::string::npos) << error;
+  TrainerOptions options = options_;
+  options.loss.objective = Objective::UNSUP;
+  Trainer unsupervised (options, smallNetwork (), InputNormalization ());
+  EXPECT_TRUE (unsupervised.setShapes (shapes (false), error)) << error;
+  options.augmentation.mirror = 0.5;
+  Trainer mirroring (options, smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (mirroring.setShapes (shapes (false), error));
+  EXPECT_NE (error.find ("mirror augmentation needs symmetry"), std::string::npos) << error;
+  EXPECT_FALSE (unsupervised.setShapes ({figureShape (figure_, 1, false)}, error));
+  EXPECT_NE (error.find ("at least 2 shapes"), std::string::npos) << error;
+  LossValues values;
+  Trainer empty (options, smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (empty.step (values, error));
+}
+
+TEST_F (TrainerTest, AnInitialModelIsWhereTheRunStarts)
+{
+  const auto donor = trained (3, options_);
+  const PointNet<float>& trained_network = donor->getModel ().getNetwork ();
+  Trainer fine (options_, smallNetwork (), InputNormalization ());
+  std::string error;
+  ASSERT_TRUE (fine.setShapes (shapes (), error)) << error;
+  ASSERT_NE (fine.getModel ().getNetwork ().getParameters (), trained_network.getParameters ());
+  ASSERT_TRUE (fine.setInitialModel (donor->getModel (), error)) << error;
+  EXPECT_EQ (fine.getModel ().getNetwork ().getParameters (), trained_network.getParameters ());
+  EXPECT_EQ (fine.getModel ().getNetwork ().getBuffers (), trained_network.getBuffers ());
+  LossValues values;
+  ASSERT_TRUE (fine.step (values, error)) << error;
+  EXPECT_FALSE (fine.setInitialModel (donor->getModel (), error));
+  EXPECT_NE (error.find ("before the first iteration"), std::string::npos) << error;
+
+  PointNetConfig other = smallNetwork ();
+  other.embedding_size = 4;
+  Trainer narrow (options_, other, InputNormalization ());
+  const std::vector<float> before = narrow.getModel ().getNetwork ().getParameters ();
+  EXPECT_FALSE (narrow.setInitialModel (donor->getModel (), error));
+  EXPECT_NE (error.find ("embedding size 8"), std::string::npos) << error;
+  EXPECT_EQ (narrow.getModel ().getNetwork ().getParameters (), before);
+  InputNormalization scaled;
+  scaled.target_rms = 0.5f;
+  Trainer rescaled (options_, smallNetwork (), scaled);
+  EXPECT_FALSE (rescaled.setInitialModel (donor->getModel (), error));
+  EXPECT_NE (error.find ("normalises its input"), std::string::npos) << error;
+}
+
+TEST (TrainerOptions, BadValuesAreRefused)
+{
+  std::string error;
+  EXPECT_TRUE (TrainerOptions ().check (error)) << error;
+  TrainerOptions options;
+  options.pairs = 0;
+  EXPECT_FALSE (options.check (error));
+  options = TrainerOptions ();
+  options.learning_rate = -1;
+  EXPECT_FALSE (options.check (error));
+  options = TrainerOptions ();
+  options.loss.tau = 0;
+  EXPECT_FALSE (options.check (error));
+  options = TrainerOptions ();
+  options.augmentation.outliers = 1.5;
+  EXPECT_FALSE (options.check (error));
+  // The description names what decides the result.
+  EXPECT_NE (TrainerOptions ().describe ().find ("objective sup"), std::string::npos);
+  EXPECT_NE (TrainerOptions ().describe ().find ("lr 0.0001, "), std::string::npos);
+  EXPECT_NE (TrainerOptions ().describe ().find ("tau 0.3, "), std::string::npos);
+}

@@ -1,0 +1,418 @@
+#include <pcl/symmatch/data/dataset.h>
+#include <pcl/symmatch/training/training_pair_sampler.h>
+
+#include "common/random.h"
+#include "support/benchmark_data.h"
+#include "support/test_meshes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <numeric>
+
+using namespace pcl::symmatch;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Points = MatrixT<float>;
+
+/** The unit icosphere with identity rows and its x-mirror as symmetry rows (the icosphere is
+ * symmetric under x -> -x).
+ */
+DatasetShape
+mirroredSphere (int levels)
+{
+  DatasetShape shape;
+  shape.name = "sphere";
+  test::icosphere (levels, shape.vertices, shape.triangles);
+  const int n = int (shape.vertices.size ());
+  shape.rows.resize (std::size_t (n));
+  std::iota (shape.rows.begin (), shape.rows.end (), 0);
+  shape.symmetry_rows.assign (std::size_t (n), -1);
+  for (int v = 0; v < n; ++v) {
+    Eigen::Vector3f mirror = shape.vertices[v].getVector3fMap ();
+    mirror.x () = -mirror.x ();
+    for (int w = 0; w < n; ++w)
+      if ((shape.vertices[w].getVector3fMap () - mirror).norm () < 1e-5f)
+        shape.symmetry_rows[v] = w;
+  }
+  return shape;
+}
+
+TrainingShape
+trainingShape (const DatasetShape& shape)
+{
+  TrainingShape out;
+  std::string error;
+  EXPECT_TRUE (makeTrainingShape (shape, out, error)) << error;
+  return out;
+}
+
+/** Input as it is: the pair's rows are then the sampled vertices themselves. */
+InputNormalization
+noNormalization ()
+{
+  InputNormalization normalization;
+  normalization.mode = InputNormalization::Mode::NONE;
+  return normalization;
+}
+
+/** The row of points nearest to p, and its distance. */
+std::pair<int, float>
+nearestRow (const Points& points, const Eigen::Vector3f& p)
+{
+  Eigen::Index best;
+  const float distance = std::sqrt ((points.rowwise () - p.transpose ()).rowwise ().squaredNorm ().minCoeff (&best));
+  return {int (best), distance};
+}
+
+/** The vertex of shape at row k of points (un-normalised, un-augmented). */
+int
+vertexAt (const TrainingShape& shape, const Points& points, int k)
+{
+  for (int v = 0; v < int (shape.vertices.size ()); ++v)
+    if (shape.vertices[v].getVector3fMap ().transpose () == points.row (k))
+      return v;
+  return -1;
+}
+
+TEST (TrainingPairSampler, SameShapeMapsEachPointToItselfOrANearOne)
+{
+  const TrainingShape shape = trainingShape (mirroredSphere (3));
+  for (const Subsampling method : {Subsampling::RANDOM, Subsampling::FARTHEST_POINT}) {
+    AugmentationOptions augmentation;
+    augmentation.subsampling = method;
+    Random random (1);
+    TrainingPair<float> pair;
+    std::string error;
+    ASSERT_TRUE (makeTrainingPair (shape, shape, 300, augmentation, noNormalization (), false, random, pair, error))
+        << error;
+    ASSERT_EQ (pair.x.rows (), 300);
+    ASSERT_EQ (pair.y.rows (), 300);
+    ASSERT_EQ (pair.map_xy.size (), 300u);
+    EXPECT_TRUE (pair.sym_x.empty ());
+    EXPECT_TRUE (pair.sym_y.empty ());
+    int same = 0;
+    for (int k = 0; k < 300; ++k) {
+      ASSERT_GE (vertexAt (shape, pair.x, k), 0);
+      const auto [best, distance] = nearestRow (pair.y, pair.x.row (k).transpose ());
+      const int j = pair.map_xy[k];
+      ASSERT_GE (j, 0);
+      ASSERT_LT (j, 300);
+      if (distance == 0) {
+        EXPECT_EQ (j, best) << k;
+        ++same;
+      }
+      else
+        EXPECT_NEAR ((pair.y.row (j) - pair.x.row (k)).norm (), distance, 1e-6f) << k;
+    }
+    // Two independent samples of 300 of 642 vertices share about 140.
+    EXPECT_GT (same, 80) << subsamplingName (method);
+    EXPECT_LT (same, 300) << subsamplingName (method);
+  }
+}
+
+TEST (TrainingPairSampler, NearestSampledPointWithAndWithoutNeighbourLists)
+{
+  // 20 of 642 points leave most vertices without a sampled neighbour in their lists, so the
+  // kd-tree answers; 300 leave almost none. A shape without lists always asks the tree.
+  const TrainingShape listed = trainingShape (mirroredSphere (3));
+  TrainingShape bare = listed;
+  bare.neighbours.clear ();
+  for (const int points : {20, 300}) {
+    TrainingPair<float> pairs[2];
+    for (int variant = 0; variant < 2; ++variant) {
+      const TrainingShape& shape = variant == 0 ? listed : bare;
+      Random random (9);
+      std::string error;
+      ASSERT_TRUE (makeTrainingPair (shape, shape, points, AugmentationOptions (), noNormalization (), true, random,
+                                     pairs[variant], error))
+          << error;
+    }
+    ASSERT_EQ (pairs[0].x, pairs[1].x);
+    ASSERT_EQ (pairs[0].y, pairs[1].y);
+    const TrainingPair<float>& pair = pairs[0];
+    for (int k = 0; k < points; ++k) {
+      Eigen::Vector3f mirror = pair.x.row (k).transpose ();
+      mirror.x () = -mirror.x ();
+      const float to_image = nearestRow (pair.y, pair.x.row (k).transpose ()).second;
+      const float to_mirror = nearestRow (pair.x, mirror).second;
+      for (const TrainingPair<float>& p : pairs) {
+        EXPECT_NEAR ((p.y.row (p.map_xy[k]) - p.x.row (k)).norm (), to_image, 1e-6f) << points << " " << k;
+        EXPECT_NEAR ((p.x.row (p.sym_x[k]).transpose () - mirror).norm (), to_mirror, 1e-6f) << points << " " << k;
+      }
+    }
+  }
+}
+
+TEST (TrainingPairSampler, MapFollowsTheRowsAcrossVertexOrders)
+{
+  const DatasetShape a = mirroredSphere (3);
+  const int n = int (a.vertices.size ());
+  Random shuffle (2);
+  const std::vector<int> order = shuffle.sampleWithoutReplacement (n, n);
+  DatasetShape b = a;
+  for (int i = 0; i < n; ++i) {
+    b.vertices[order[i]] = a.vertices[i];
+    b.rows[i] = order[i];
+    b.symmetry_rows[i] = order[a.symmetry_rows[i]];
+  }
+  // Moving b away shows the map follows the rows, not the coordinates.
+  for (auto& point : b.vertices)
+    point.x += 5;
+  const TrainingShape x = trainingShape (a), y = trainingShape (b);
+  Random random (3);
+  TrainingPair<float> pair;
+  std::string error;
+  ASSERT_TRUE (makeTrainingPair (x, y, 200, AugmentationOptions (), noNormalization (), true, random, pair, error))
+      << error;
+  for (int k = 0; k < 200; ++k) {
+    Eigen::Vector3f image = pair.x.row (k).transpose ();
+    image.x () += 5;
+    const float distance = nearestRow (pair.y, image).second;
+    EXPECT_NEAR ((pair.y.row (pair.map_xy[k]).transpose () - image).norm (), distance, 1e-5f) << k;
+  }
+}
+
+TEST (TrainingPairSampler, SymmetryMapsToTheSampledPointNearestTheMirror)
+{
+  const TrainingShape shape = trainingShape (mirroredSphere (3));
+  Random random (4);
+  TrainingPair<float> pair;
+  std::string error;
+  ASSERT_TRUE (
+      makeTrainingPair (shape, shape, 250, AugmentationOptions (), noNormalization (), true, random, pair, error))
+      << error;
+  for (const auto* side : {&pair.x, &pair.y}) {
+    const std::vector<int>& sym = side == &pair.x ? pair.sym_x : pair.sym_y;
+    ASSERT_EQ (sym.size (), 250u);
+    int exact = 0;
+    for (int k = 0; k < 250; ++k) {
+      Eigen::Vector3f mirror = side->row (k).transpose ();
+      mirror.x () = -mirror.x ();
+      const auto [best, distance] = nearestRow (*side, mirror);
+      EXPECT_NEAR ((side->row (sym[k]).transpose () - mirror).norm (), distance, 1e-5f) << k;
+      exact += distance < 1e-5f && sym[k] == best;
+    }
+    EXPECT_GT (exact, 60);  // the mirror of a sampled point is often sampled too
+  }
+}
+
+TEST (TrainingPairSampler, NormalisesAndAugmentsWithoutChangingTheGroundTruth)
+{
+  const TrainingShape shape = trainingShape (mirroredSphere (3));
+  Random clean_random (5);
+  TrainingPair<float> clean;
+  std::string error;
+  ASSERT_TRUE (makeTrainingPair (shape, shape, 300, AugmentationOptions (), noNormalization (), true, clean_random,
+                                 clean, error))
+      << error;
+
+  AugmentationOptions augmentation;
+  augmentation.noise = 0.01;
+  augmentation.outliers = 0.1;
+  augmentation.rotation = 0.3;
+  InputNormalization normalization;
+  normalization.target_rms = 2.0f;
+  Random random (5);
+  TrainingPair<float> pair;
+  ASSERT_TRUE (makeTrainingPair (shape, shape, 300, augmentation, normalization, true, random, pair, error)) << error;
+  // The samples are drawn before the augmentation: the same seed gives the same ground truth.
+  EXPECT_EQ (pair.map_xy, clean.map_xy);
+  EXPECT_EQ (pair.sym_x, clean.sym_x);
+  EXPECT_EQ (pair.sym_y, clean.sym_y);
+  for (const Points* points : {&pair.x, &pair.y}) {
+    EXPECT_LT (points->colwise ().mean ().norm (), 1e-5f);
+    EXPECT_NEAR (std::sqrt (points->rowwise ().squaredNorm ().mean ()), 2.0f, 1e-4f);
+  }
+  // The network input is not the clean sample scaled: the augmentation changed it.
+  const Points centred = clean.x.rowwise () - clean.x.colwise ().mean ();
+  const float scale = 2.0f / std::sqrt (centred.rowwise ().squaredNorm ().mean ());
+  EXPECT_GT ((pair.x - scale * centred).rowwise ().norm ().mean (), 0.02f);
+}
+
+TEST (TrainingPairSampler, MirrorImagesCarryTheGroundTruthThroughTheSymmetry)
+{
+  // The sphere's symmetry rows with a lopsided body: the mirror image is not the shape itself,
+  // so a mirrored point kept with its own ground truth would land on the wrong side.
+  DatasetShape lopsided = mirroredSphere (2);
+  for (auto& point : lopsided.vertices)
+    if (point.x > 0)
+      point.getVector3fMap () = Eigen::Vector3f (1.5f * point.x, point.y + 0.2f, point.z);
+  const TrainingShape shape = trainingShape (lopsided);
+  const int n = int (shape.vertices.size ());
+  AugmentationOptions augmentation;
+  augmentation.mirror = 0.5;
+  int mirrored_clouds = 0, plain_clouds = 0;
+  for (int seed = 1; seed <= 16; ++seed) {
+    Random random{std::uint64_t (seed)};
+    TrainingPair<float> pair;
+    std::string error;
+    // All vertices, in order: point k of a cloud is vertex k or its mirror image.
+    ASSERT_TRUE (makeTrainingPair (shape, shape, n, augmentation, noNormalization (), true, random, pair, error))
+        << error;
+    bool mirrored[2];
+    for (int side = 0; side < 2; ++side) {
+      const Points& points = side == 0 ? pair.x : pair.y;
+      Points plain (n, 3);
+      for (int v = 0; v < n; ++v)
+        plain.row (v) = shape.vertices[v].getVector3fMap ().transpose ();
+      Points mirror = plain;
+      mirror.col (0) = -mirror.col (0);
+      mirrored[side] = points == mirror;
+      ASSERT_TRUE (mirrored[side] || points == plain) << "seed " << seed << ", side " << side;
+      (mirrored[side] ? mirrored_clouds : plain_clouds)++;
+    }
+    for (int k = 0; k < n; ++k) {
+      const int part = mirrored[0] ? shape.symmetric_vertex[k] : k;
+      const int image = mirrored[1] ? shape.symmetric_vertex[part] : part;
+      EXPECT_EQ (pair.map_xy[k], image) << "seed " << seed << ", point " << k;
+      EXPECT_EQ (pair.sym_x[k], shape.symmetric_vertex[k]) << "seed " << seed << ", point " << k;
+      EXPECT_EQ (pair.sym_y[k], shape.symmetric_vertex[k]) << "seed " << seed << ", point " << k;
+    }
+  }
+  EXPECT_GT (mirrored_clouds, 5);
+  EXPECT_GT (plain_clouds, 5);
+}
+
+TEST (TrainingPairSampler, WithoutMirroringNothingIsDrawnBeforeTheSample)
+{
+  // So that a run without mirroring draws the pairs it drew before the option existed.
+  const TrainingShape shape = trainingShape (mirroredSphere (2));
+  Random random (9), reference (9);
+  TrainingPair<float> pair;
+  std::string error;
+  ASSERT_TRUE (
+      makeTrainingPair (shape, shape, 100, AugmentationOptions (), noNormalization (), true, random, pair, error))
+      << error;
+  const std::vector<int> sx = subsample (shape.vertices, 100, Subsampling::RANDOM, reference);
+  for (int k = 0; k < 100; ++k)
+    EXPECT_EQ (pair.x.row (k), shape.vertices[sx[k]].getVector3fMap ().transpose ()) << k;
+}
+
+TEST (TrainingPairSampler, DeterministicForASeed)
+{
+  const TrainingShape shape = trainingShape (mirroredSphere (2));
+  AugmentationOptions augmentation;
+  augmentation.noise = 0.01;
+  std::string error;
+  TrainingPair<float> a, b, c;
+  Random ra (7), rb (7), rc (8);
+  ASSERT_TRUE (makeTrainingPair (shape, shape, 100, augmentation, InputNormalization (), true, ra, a, error));
+  ASSERT_TRUE (makeTrainingPair (shape, shape, 100, augmentation, InputNormalization (), true, rb, b, error));
+  ASSERT_TRUE (makeTrainingPair (shape, shape, 100, augmentation, InputNormalization (), true, rc, c, error));
+  EXPECT_EQ (a.x, b.x);
+  EXPECT_EQ (a.y, b.y);
+  EXPECT_EQ (a.map_xy, b.map_xy);
+  EXPECT_EQ (a.sym_x, b.sym_x);
+  EXPECT_NE (a.x, c.x);
+}
+
+TEST (TrainingPairSampler, BadInputIsAnError)
+{
+  const DatasetShape sphere = mirroredSphere (1);  // 42 vertices
+  const TrainingShape good = trainingShape (sphere);
+  DatasetShape plain = sphere;
+  plain.symmetry_rows.clear ();
+  DatasetShape fewer_rows = sphere;
+  fewer_rows.rows.pop_back ();
+  fewer_rows.symmetry_rows.pop_back ();
+  struct Case
+  {
+    TrainingShape x, y;
+    int points = 20;
+    AugmentationOptions augmentation;
+    InputNormalization normalization;
+  };
+  std::vector<Case> cases (11, Case{good, good});
+  cases[0].points = 43;
+  cases[1].points = 0;
+  cases[2].x = trainingShape (plain);  // symmetry asked for but absent
+  cases[3].y = trainingShape (fewer_rows);
+  cases[4].augmentation.outliers = 1;
+  cases[5].normalization.target_rms = 0;
+  cases[6].x.row_of_vertex[3] = int (sphere.rows.size ());
+  cases[7].y.row_vertex[2] = -1;
+  cases[8].x.vertices[1].x = std::numeric_limits<float>::quiet_NaN ();
+  cases[9].y.symmetric_vertex[0] = 42;
+  cases[10].y = trainingShape (plain);  // mirror images need the symmetry, even when not asked for
+  cases[10].augmentation.mirror = 0.5;
+  for (std::size_t i = 0; i < cases.size (); ++i) {
+    Random random (1);
+    TrainingPair<float> pair;
+    pair.map_xy = {7};
+    std::string error;
+    EXPECT_FALSE (makeTrainingPair (cases[i].x, cases[i].y, cases[i].points, cases[i].augmentation,
+                                    cases[i].normalization, i != 10, random, pair, error))
+        << "case " << i;
+    EXPECT_FALSE (error.empty ()) << "case " << i;
+    EXPECT_EQ (error.find ('\n'), std::string::npos);
+    EXPECT_EQ (pair.map_xy, std::vector<int>{7}) << "case " << i;
+  }
+  // Without symmetry a shape without symmetric vertices is fine, and all vertices may be taken.
+  Random random (1);
+  TrainingPair<float> pair;
+  std::string error;
+  EXPECT_TRUE (makeTrainingPair (trainingShape (plain), good, 42, AugmentationOptions (), InputNormalization (), false,
+                                 random, pair, error))
+      << error;
+}
+
+TEST (RealData, FaustRemeshedPairHasSaneGroundTruth)
+{
+  const std::string root = benchmarkData ();
+  if (root.empty ())
+    GTEST_SKIP () << "benchmark data not found (set SYMMATCH_DATA to the folder holding faust_r/)";
+  DatasetDescription dataset;
+  std::string error;
+  ASSERT_TRUE (describeDataset (root, "faust_r", dataset, error)) << error;
+  // tr_reg_000 and tr_reg_001: one person (FAUST numbers ten poses per person) in two poses.
+  TrainingShape x, y;
+  for (const auto& [index, out] : {std::pair<std::size_t, TrainingShape*>{0, &x}, {1, &y}}) {
+    DatasetShape shape;
+    ASSERT_TRUE (loadDatasetShape (dataset, index, shape, error)) << error;
+    ASSERT_TRUE (makeTrainingShape (shape, *out, error)) << error;
+  }
+  AugmentationOptions augmentation;
+  InputNormalization normalization;
+  Random random (1);
+  TrainingPair<float> pair;
+  ASSERT_TRUE (makeTrainingPair (x, y, 3000, augmentation, normalization, true, random, pair, error)) << error;
+  ASSERT_EQ (pair.x.rows (), 3000);
+  ASSERT_EQ (pair.sym_x.size (), 3000u);
+  const float height = pair.x.col (1).maxCoeff () - pair.x.col (1).minCoeff ();
+
+  // The symmetric partner of a point is near its mirror image (x -> -x through the centroid,
+  // where normalisation put the origin).
+  double mirror_gap = 0;
+  for (int k = 0; k < 3000; ++k) {
+    Eigen::RowVector3f mirror = pair.x.row (k);
+    mirror.x () = -mirror.x ();
+    mirror_gap += (pair.x.row (pair.sym_x[k]) - mirror).norm ();
+  }
+  EXPECT_LT (mirror_gap / 3000 / height, 0.03);
+
+  // The map and the symmetries commute, as ground truth must: sym_y (map_xy (k)) is near
+  // map_xy (sym_x (k)) on y.
+  double commute_gap = 0;
+  for (int k = 0; k < 3000; ++k)
+    commute_gap += (pair.y.row (pair.sym_y[pair.map_xy[k]]) - pair.y.row (pair.map_xy[pair.sym_x[k]])).norm ();
+  EXPECT_LT (commute_gap / 3000 / height, 0.02);
+
+  // Corresponding points of one person keep their height and their side in both poses (the
+  // poses move arms and legs; a map to the symmetric points would turn the side around).
+  for (const int axis : {1, 0}) {
+    Eigen::VectorXf in_x = pair.x.col (axis), in_y (3000);
+    for (int k = 0; k < 3000; ++k)
+      in_y[k] = pair.y (pair.map_xy[k], axis);
+    const Eigen::VectorXf cx = in_x.array () - in_x.mean (), cy = in_y.array () - in_y.mean ();
+    EXPECT_GT (cx.dot (cy) / (cx.norm () * cy.norm ()), axis == 1 ? 0.95 : 0.6) << "axis " << axis;
+  }
+}
+
+}  // namespace
