@@ -17,7 +17,7 @@ set(SYMMATCH_COMMON_SOURCES common/atomic_file.cpp common/checksum.cpp)
 set(SYMMATCH_NN_SOURCES nn/layers.cpp nn/soft_map.cpp nn/losses.cpp nn/point_net.cpp nn/input_normalization.cpp)
 set(SYMMATCH_MODEL_SOURCES model/model_file.cpp model/default_model.cpp)
 set(SYMMATCH_FEATURES_SOURCES features/point_types.cpp features/embedding_estimation.cpp
-  features/embedding_correspondence_estimation.cpp)
+  features/embedding_correspondence_estimation.cpp features/symmetry_estimation.cpp)
 set(SYMMATCH_IO_SOURCES io/shape_io.cpp)
 set(SYMMATCH_GEOMETRY_SOURCES geometry/geodesic_distance.cpp geometry/laplace_beltrami.cpp)
 set(SYMMATCH_MATCHING_SOURCES matching/nearest_rows.cpp matching/zoomout.cpp)

@@ -288,12 +288,12 @@ SyntheticFigure::SyntheticFigure (const FigureProportions& proportions, std::siz
 : proportions_ (proportions)
 {
   if (!proportions.isValid ()) {
-    PCL_ERROR ("[pcl::symmatch::SyntheticFigure] Invalid proportions: every length must be "
+    PCL_ERROR ("[pcl::symmatch::SyntheticFigure::SyntheticFigure] Invalid proportions: every length must be "
                "finite and positive; the figure is empty.\n");
     return;
   }
   if (num_points == 0 || num_points > static_cast<std::size_t> (std::numeric_limits<int>::max ())) {
-    PCL_ERROR ("[pcl::symmatch::SyntheticFigure] The number of points must be in [1, %d], got "
+    PCL_ERROR ("[pcl::symmatch::SyntheticFigure::SyntheticFigure] The number of points must be in [1, %d], got "
                "%zu; the figure is empty.\n",
                std::numeric_limits<int>::max (), num_points);
     return;

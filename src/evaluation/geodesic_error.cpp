@@ -149,7 +149,7 @@ GeodesicError::load (const std::string& path, std::uint32_t key, std::size_t ver
     in.read (reinterpret_cast<char*> (&stored_checksum), sizeof stored_checksum);
   }
   if (!matches || !in || stored != sources || stored_checksum != checksum) {
-    PCL_WARN ("[pcl::symmatch::GeodesicError] %s holds other or damaged distances; computing them again\n",
+    PCL_WARN ("[pcl::symmatch::GeodesicError::load] %s holds other or damaged distances; computing them again\n",
               path.c_str ());
     return false;
   }

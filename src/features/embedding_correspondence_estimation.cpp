@@ -1,6 +1,6 @@
 #include <pcl/symmatch/impl/embedding_correspondence_estimation.hpp>
-#include <pcl/symmatch/impl/symmetry_estimation.hpp>
 
+#include <pcl/impl/instantiate.hpp>
 #include <pcl/point_types.h>
 
 namespace pcl {
@@ -16,18 +16,8 @@ toIndexMap (const pcl::Correspondences& correspondences, std::size_t size)
   return map;
 }
 
-#define PCL_SYMMATCH_INSTANTIATE_MATCHING(POINT, DESCRIPTOR)                                                           \
-  template class EmbeddingCorrespondenceEstimation<POINT, DESCRIPTOR>;                                                 \
-  template class SymmetryEstimation<POINT, DESCRIPTOR>;
-#define PCL_SYMMATCH_INSTANTIATE_MATCHING_FOR(POINT)                                                                   \
-  PCL_SYMMATCH_INSTANTIATE_MATCHING (POINT, pcl::SymmatchSignature20)                                                  \
-  PCL_SYMMATCH_INSTANTIATE_MATCHING (POINT, pcl::SymmatchSignature40)                                                  \
-  PCL_SYMMATCH_INSTANTIATE_MATCHING (POINT, pcl::SymmatchSignature60)
-
-PCL_SYMMATCH_INSTANTIATE_MATCHING_FOR (pcl::PointXYZ)
-PCL_SYMMATCH_INSTANTIATE_MATCHING_FOR (pcl::PointXYZRGB)
-PCL_SYMMATCH_INSTANTIATE_MATCHING_FOR (pcl::PointXYZI)
-PCL_SYMMATCH_INSTANTIATE_MATCHING_FOR (pcl::PointNormal)
-
 }  // namespace symmatch
 }  // namespace pcl
+
+PCL_INSTANTIATE_PRODUCT (EmbeddingCorrespondenceEstimation,
+                         (PCL_SYMMATCH_INPUT_POINT_TYPES)(PCL_SYMMATCH_SIGNATURE_TYPES))

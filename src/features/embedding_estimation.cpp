@@ -3,8 +3,6 @@
 #include <pcl/impl/instantiate.hpp>
 #include <pcl/point_types.h>
 
-#define PCL_SYMMATCH_INPUT_POINT_TYPES (pcl::PointXYZ) (pcl::PointXYZRGB) (pcl::PointXYZI) (pcl::PointNormal)
-
 // PCL instantiates Feature for its own descriptor types only, and compute () is Feature's.
 #define PCL_INSTANTIATE_Feature(T, OutT) template class pcl::Feature<T, OutT>;
 PCL_INSTANTIATE_PRODUCT (Feature, (PCL_SYMMATCH_INPUT_POINT_TYPES)(PCL_SYMMATCH_SIGNATURE_TYPES))

@@ -25,11 +25,11 @@ bool
 InputNormalization::apply (const Eigen::MatrixXf& points, Eigen::MatrixXf& normalized) const
 {
   if (points.rows () == 0 || points.cols () != 3) {
-    PCL_ERROR ("[pcl::symmatch::InputNormalization] expected a non-empty n x 3 cloud\n");
+    PCL_ERROR ("[pcl::symmatch::InputNormalization::apply] expected a non-empty n x 3 cloud\n");
     return false;
   }
   if (!points.allFinite ()) {
-    PCL_ERROR ("[pcl::symmatch::InputNormalization] the cloud has non-finite coordinates\n");
+    PCL_ERROR ("[pcl::symmatch::InputNormalization::apply] the cloud has non-finite coordinates\n");
     return false;
   }
   if (mode == Mode::NONE) {
@@ -42,7 +42,7 @@ InputNormalization::apply (const Eigen::MatrixXf& points, Eigen::MatrixXf& norma
   const Eigen::MatrixXd centred = p.rowwise () - centroid;
   const double rms = std::sqrt (centred.squaredNorm () / double (p.rows ()));
   if (!(rms > 0.0) || !std::isfinite (rms)) {
-    PCL_ERROR ("[pcl::symmatch::InputNormalization] the cloud has no extent (all points coincide)\n");
+    PCL_ERROR ("[pcl::symmatch::InputNormalization::apply] the cloud has no extent (all points coincide)\n");
     return false;
   }
   normalized = (centred * (double (target_rms) / rms)).cast<float> ();

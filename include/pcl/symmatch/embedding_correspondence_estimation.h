@@ -4,6 +4,7 @@
 #include <pcl/symmatch/point_types.h>
 
 #include <pcl/correspondence.h>
+#include <pcl/memory.h>
 #include <pcl/point_cloud.h>
 
 #include <limits>
@@ -21,13 +22,14 @@ namespace symmatch {
  * Correspondence::index_query is a source index, index_match a target index, distance the
  * squared Euclidean descriptor distance (PCL's convention). Source points with a
  * non-finite coordinate get no correspondence.
+ * \ingroup symmatch
  */
 template <typename PointT, typename DescriptorT = pcl::SymmatchSignature20>
 class EmbeddingCorrespondenceEstimation
 {
 public:
-  using Ptr = std::shared_ptr<EmbeddingCorrespondenceEstimation<PointT, DescriptorT>>;
-  using ConstPtr = std::shared_ptr<const EmbeddingCorrespondenceEstimation<PointT, DescriptorT>>;
+  using Ptr = shared_ptr<EmbeddingCorrespondenceEstimation<PointT, DescriptorT>>;
+  using ConstPtr = shared_ptr<const EmbeddingCorrespondenceEstimation<PointT, DescriptorT>>;
   using PointCloud = pcl::PointCloud<PointT>;
   using Descriptors = pcl::PointCloud<DescriptorT>;
 

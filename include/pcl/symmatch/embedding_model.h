@@ -3,6 +3,8 @@
 #include <pcl/symmatch/nn/input_normalization.h>
 #include <pcl/symmatch/nn/point_net.h>
 
+#include <pcl/memory.h>
+
 #include <memory>
 
 namespace pcl {
@@ -10,12 +12,13 @@ namespace symmatch {
 
 /** \brief A trained embedding: the network in single precision and the input normalisation
  * it was trained with. Inference is const and may run from several threads at once.
+ * \ingroup symmatch
  */
 class EmbeddingModel
 {
 public:
-  using Ptr = std::shared_ptr<EmbeddingModel>;
-  using ConstPtr = std::shared_ptr<const EmbeddingModel>;
+  using Ptr = shared_ptr<EmbeddingModel>;
+  using ConstPtr = shared_ptr<const EmbeddingModel>;
 
   explicit EmbeddingModel (const PointNetConfig& config = PointNetConfig (),
                            const InputNormalization& normalization = InputNormalization ())

@@ -86,6 +86,10 @@ operator<< (std::ostream& os, const SymmatchSignature60& p);
 
 /** \brief The descriptor types, as a Boost.Preprocessor sequence for PCL_INSTANTIATE. */
 #define PCL_SYMMATCH_SIGNATURE_TYPES (pcl::SymmatchSignature20) (pcl::SymmatchSignature40) (pcl::SymmatchSignature60)
+/** \brief The input point types the estimators are precompiled for (any other needs
+ * PCL_NO_PRECOMPILE), as a Boost.Preprocessor sequence for PCL_INSTANTIATE_PRODUCT.
+ */
+#define PCL_SYMMATCH_INPUT_POINT_TYPES (pcl::PointXYZ) (pcl::PointXYZRGB) (pcl::PointXYZI) (pcl::PointNormal)
 
 // PCD field "descriptor" with k values. Registered before the point representations below,
 // which read the field list when they are defined.

@@ -13,13 +13,14 @@ namespace symmatch {
  * cloud's descriptors. The reflection keeps the point order, so the match is an index of the
  * cloud itself: the index of the point symmetric to it. The installed model for this task is
  * getDefaultSymmetryModelPath () (pcl/symmatch/default_model.h), trained with mirror images.
+ * \ingroup symmatch
  */
 template <typename PointT, typename DescriptorT = pcl::SymmatchSignature20>
 class SymmetryEstimation
 {
 public:
-  using Ptr = std::shared_ptr<SymmetryEstimation<PointT, DescriptorT>>;
-  using ConstPtr = std::shared_ptr<const SymmetryEstimation<PointT, DescriptorT>>;
+  using Ptr = shared_ptr<SymmetryEstimation<PointT, DescriptorT>>;
+  using ConstPtr = shared_ptr<const SymmetryEstimation<PointT, DescriptorT>>;
   using PointCloud = pcl::PointCloud<PointT>;
 
   bool
@@ -72,4 +73,7 @@ private:
 
 #ifdef PCL_NO_PRECOMPILE
 #include <pcl/symmatch/impl/symmetry_estimation.hpp>
+
+#include <pcl/memory.h>
+
 #endif

@@ -18,7 +18,7 @@ PointNet<Scalar>::PointNet (const PointNetConfig& config) : config_ (config)
 {
   std::string reason;
   if (!config_.isValid (reason)) {
-    PCL_ERROR ("[pcl::symmatch::PointNet] invalid architecture: %s; using the default\n", reason.c_str ());
+    PCL_ERROR ("[pcl::symmatch::PointNet::PointNet] invalid architecture: %s; using the default\n", reason.c_str ());
     config_ = PointNetConfig ();
   }
   std::size_t params = 0, buffers = 0;
@@ -143,30 +143,32 @@ bool
 PointNet<Scalar>::checkInput (const Matrix& points, const std::vector<int>& offsets, bool needs_batch_stats) const
 {
   if (points.cols () != 3) {
-    PCL_ERROR ("[pcl::symmatch::PointNet] points must have 3 columns (x, y, z), got %d\n", int (points.cols ()));
+    PCL_ERROR ("[pcl::symmatch::PointNet::checkInput] points must have 3 columns (x, y, z), got %d\n",
+               int (points.cols ()));
     return false;
   }
   if (offsets.size () < 2 || offsets.front () != 0 || offsets.back () != points.rows ()) {
-    PCL_ERROR ("[pcl::symmatch::PointNet] cloud offsets must run from 0 to the number of points (%d)\n",
+    PCL_ERROR ("[pcl::symmatch::PointNet::checkInput] cloud offsets must run from 0 to the number of points (%d)\n",
                int (points.rows ()));
     return false;
   }
   for (std::size_t b = 1; b < offsets.size (); ++b)
     if (offsets[b] <= offsets[b - 1]) {
-      PCL_ERROR ("[pcl::symmatch::PointNet] cloud %d of the batch is empty\n", int (b - 1));
+      PCL_ERROR ("[pcl::symmatch::PointNet::checkInput] cloud %d of the batch is empty\n", int (b - 1));
       return false;
     }
   if (!points.allFinite ()) {
-    PCL_ERROR ("[pcl::symmatch::PointNet] the input has non-finite coordinates\n");
+    PCL_ERROR ("[pcl::symmatch::PointNet::checkInput] the input has non-finite coordinates\n");
     return false;
   }
   const std::size_t clouds = offsets.size () - 1;
   if (needs_batch_stats && !global_slots_.empty () && clouds < 2) {
-    PCL_ERROR ("[pcl::symmatch::PointNet] training needs at least 2 clouds per batch for the global batch norm\n");
+    PCL_ERROR (
+        "[pcl::symmatch::PointNet::checkInput] training needs at least 2 clouds per batch for the global batch norm\n");
     return false;
   }
   if (needs_batch_stats && points.rows () < 2) {
-    PCL_ERROR ("[pcl::symmatch::PointNet] training needs at least 2 points per batch for batch norm\n");
+    PCL_ERROR ("[pcl::symmatch::PointNet::checkInput] training needs at least 2 points per batch for batch norm\n");
     return false;
   }
   return true;

@@ -35,21 +35,22 @@ bool
 TrainingStep<Scalar>::checkBatch (const std::vector<TrainingPair<Scalar>>& batch) const
 {
   const auto fail = [] (const char* what, std::size_t pair) {
-    PCL_ERROR ("[pcl::symmatch::TrainingStep] pair %zu: %s\n", pair, what);
+    PCL_ERROR ("[pcl::symmatch::TrainingStep::checkBatch] pair %zu: %s\n", pair, what);
     return false;
   };
   if (batch.empty ()) {
-    PCL_ERROR ("[pcl::symmatch::TrainingStep] the batch has no pair\n");
+    PCL_ERROR ("[pcl::symmatch::TrainingStep::checkBatch] the batch has no pair\n");
     return false;
   }
   if (global_pairs_ > 0 && first_pair_ + batch.size () > global_pairs_) {
-    PCL_ERROR ("[pcl::symmatch::TrainingStep] pairs %zu to %zu are beyond the global batch of %zu\n", first_pair_,
-               first_pair_ + batch.size () - 1, global_pairs_);
+    PCL_ERROR ("[pcl::symmatch::TrainingStep::checkBatch] pairs %zu to %zu are beyond the global batch of %zu\n",
+               first_pair_, first_pair_ + batch.size () - 1, global_pairs_);
     return false;
   }
   if (!(options_.tau > 0) || !std::isfinite (options_.tau) || !std::isfinite (options_.gamma) || options_.gamma < 0 ||
       options_.flip_axis < 0 || options_.flip_axis > 2) {
-    PCL_ERROR ("[pcl::symmatch::TrainingStep] tau must be positive, gamma non-negative and the flip axis 0, 1 or 2\n");
+    PCL_ERROR ("[pcl::symmatch::TrainingStep::checkBatch] tau must be positive, gamma non-negative and the flip axis "
+               "0, 1 or 2\n");
     return false;
   }
   const bool needs_symmetry = options_.objective == Objective::SUP || options_.objective == Objective::NN_NNSYM;

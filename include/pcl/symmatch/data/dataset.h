@@ -18,6 +18,7 @@ namespace symmatch {
  * test, how their ground truth is given, and the rotation to the library's axis convention
  * (y up, x the left/right axis that the symmetry flip reflects). doc/evaluation.md,
  * "Datasets", describes the layouts on disk.
+ * \ingroup symmatch
  */
 struct DatasetDescription
 {
@@ -46,6 +47,7 @@ struct DatasetDescription
 /** \brief One loaded shape of a dataset, in the library's axis convention. rows[i] is the
  * 0-based vertex at ground-truth row i (0..n-1 for same-order data); symmetry_rows[i], when
  * the dataset has symmetry, is the vertex symmetric to rows[i].
+ * \ingroup symmatch
  */
 struct DatasetShape
 {

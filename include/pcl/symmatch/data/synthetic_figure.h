@@ -2,6 +2,7 @@
 
 #include <pcl/symmatch/eigen_abi.h>
 
+#include <pcl/memory.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -19,6 +20,7 @@ namespace symmatch {
 /** \brief Rigid body parts of a SyntheticFigure.
  *
  * Left is the figure's own left, on the +x side; right is on the -x side.
+ * \ingroup symmatch
  */
 enum class FigurePart : std::uint8_t
 {
@@ -49,6 +51,7 @@ getMirrorPart (FigurePart part);
  * ellipsoids, the limb segments are capsules (a cylinder with hemispherical caps of the same
  * radius around its axis). Heights are measured along +y from the hip joints, which all the
  * joints of the trunk are placed relative to.
+ * \ingroup symmatch
  */
 struct FigureProportions
 {
@@ -104,6 +107,7 @@ struct FigureProportions
  * anatomical motion on both sides, so a pose with equal left and right entries and no neck
  * rotation is mirror symmetric. The figure faces +z. A default-constructed pose is the rest
  * pose: an A-pose with straight limbs, the arms slightly away from the torso.
+ * \ingroup symmatch
  */
 struct FigurePose
 {
@@ -180,12 +184,13 @@ struct FigurePose
  * Invalid input (invalid proportions, no points, or more points than an int can index) is
  * reported with PCL_ERROR and yields an empty figure: isValid() is false, size() is 0 and
  * every point set computed from it is empty.
+ * \ingroup symmatch
  */
 class SyntheticFigure
 {
 public:
-  using Ptr = std::shared_ptr<SyntheticFigure>;
-  using ConstPtr = std::shared_ptr<const SyntheticFigure>;
+  using Ptr = shared_ptr<SyntheticFigure>;
+  using ConstPtr = shared_ptr<const SyntheticFigure>;
 
   /** \brief Sample a figure.
    * \param[in] proportions dimensions of the figure

@@ -2,6 +2,7 @@
 
 #include <pcl/symmatch/eigen_abi.h>
 
+#include <pcl/memory.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -21,12 +22,13 @@ namespace symmatch {
  * are computed once, by GeodesicDistance, so that any number of maps into the shape are
  * then measured by lookups. computeCached keeps them in a file per shape: a 5000-vertex
  * FAUST-R shape takes 100 MB, a 12500-vertex SCAPE shape 625 MB.
+ * \ingroup symmatch
  */
 class GeodesicError
 {
 public:
-  using Ptr = std::shared_ptr<GeodesicError>;
-  using ConstPtr = std::shared_ptr<const GeodesicError>;
+  using Ptr = shared_ptr<GeodesicError>;
+  using ConstPtr = shared_ptr<const GeodesicError>;
 
   /** \brief The distances from each distinct vertex of truth_vertices on the mesh. */
   bool

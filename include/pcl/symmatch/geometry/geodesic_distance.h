@@ -37,6 +37,7 @@ namespace symmatch {
  * Non-manifold edges are accepted (the cotangent weights still apply), but the distances
  * are then only approximate. Vertices in another connected component than the source get
  * +infinity.
+ * \ingroup symmatch
  */
 class GeodesicDistance
 {

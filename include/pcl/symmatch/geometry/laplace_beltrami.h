@@ -15,6 +15,7 @@ namespace symmatch {
 
 /** \brief The Laplace-Beltrami operator of a triangle mesh, K phi = lambda M phi, with what
  * else the one pass over the triangles gives for free (GeodesicDistance needs all of it).
+ * \ingroup symmatch
  */
 struct MeshLaplacian
 {
@@ -66,7 +67,9 @@ bool
 cloudLaplacian (const pcl::PointCloud<pcl::PointXYZ>& cloud, int neighbours, Eigen::SparseMatrix<double>& stiffness,
                 Eigen::VectorXd& mass, std::string& error);
 
-/** \brief The first eigenpairs of a Laplacian, K phi = lambda M phi. */
+/** \brief The first eigenpairs of a Laplacian, K phi = lambda M phi.
+ * \ingroup symmatch
+ */
 struct LaplacianBasis
 {
   /** \brief Ascending; the first is 0 (up to rounding) for a connected shape. */

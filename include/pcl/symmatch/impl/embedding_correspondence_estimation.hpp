@@ -17,9 +17,10 @@ bool
 EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::setModel (const EmbeddingModel::ConstPtr& model)
 {
   if (!model || model->getEmbeddingSize () != DescriptorT::descriptorSize ()) {
-    PCL_ERROR ("[pcl::symmatch::EmbeddingCorrespondenceEstimation] the model's embedding size (%d) is not the "
-               "descriptor's (%d)\n",
-               model ? model->getEmbeddingSize () : 0, DescriptorT::descriptorSize ());
+    PCL_ERROR (
+        "[pcl::symmatch::EmbeddingCorrespondenceEstimation::setModel] the model's embedding size (%d) is not the "
+        "descriptor's (%d)\n",
+        model ? model->getEmbeddingSize () : 0, DescriptorT::descriptorSize ());
     return false;
   }
   model_ = model;
@@ -33,7 +34,7 @@ EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::loadModel (const std::st
   std::string error;
   const EmbeddingModel::Ptr model = pcl::symmatch::loadModel (path, error);
   if (!model) {
-    PCL_ERROR ("[pcl::symmatch::EmbeddingCorrespondenceEstimation] %s\n", error.c_str ());
+    PCL_ERROR ("[pcl::symmatch::EmbeddingCorrespondenceEstimation::loadModel] %s\n", error.c_str ());
     return false;
   }
   return setModel (model);
@@ -45,8 +46,9 @@ EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::compute (pcl::Correspond
 {
   correspondences.clear ();
   if (!model_ || !source_ || !target_ || source_->empty () || target_->empty ()) {
-    PCL_ERROR ("[pcl::symmatch::EmbeddingCorrespondenceEstimation] needs a model and non-empty source and target "
-               "clouds\n");
+    PCL_ERROR (
+        "[pcl::symmatch::EmbeddingCorrespondenceEstimation::compute] needs a model and non-empty source and target "
+        "clouds\n");
     return false;
   }
   EmbeddingEstimation<PointT, DescriptorT> estimation;
@@ -78,3 +80,6 @@ EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::compute (pcl::Correspond
 
 }  // namespace symmatch
 }  // namespace pcl
+
+#define PCL_INSTANTIATE_EmbeddingCorrespondenceEstimation(T, DescriptorT)                                              \
+  template class pcl::symmatch::EmbeddingCorrespondenceEstimation<T, DescriptorT>;

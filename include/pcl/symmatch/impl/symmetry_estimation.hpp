@@ -14,7 +14,7 @@ bool
 SymmetryEstimation<PointT, DescriptorT>::setAxis (int axis)
 {
   if (axis < 0 || axis > 2) {
-    PCL_ERROR ("[pcl::symmatch::SymmetryEstimation] the axis must be 0 (x), 1 (y) or 2 (z), not %d\n", axis);
+    PCL_ERROR ("[pcl::symmatch::SymmetryEstimation::setAxis] the axis must be 0 (x), 1 (y) or 2 (z), not %d\n", axis);
     return false;
   }
   axis_ = axis;
@@ -28,12 +28,12 @@ SymmetryEstimation<PointT, DescriptorT>::compute (pcl::Correspondences& correspo
   correspondences.clear ();
   self_map.clear ();
   if (!cloud_) {
-    PCL_ERROR ("[pcl::symmatch::SymmetryEstimation] no input cloud\n");
+    PCL_ERROR ("[pcl::symmatch::SymmetryEstimation::compute] no input cloud\n");
     return false;
   }
   Eigen::Vector4f centroid;
   if (pcl::compute3DCentroid (*cloud_, centroid) == 0) {
-    PCL_ERROR ("[pcl::symmatch::SymmetryEstimation] the cloud has no finite point\n");
+    PCL_ERROR ("[pcl::symmatch::SymmetryEstimation::compute] the cloud has no finite point\n");
     return false;
   }
   const auto reflected = std::make_shared<PointCloud> (*cloud_);
@@ -49,3 +49,6 @@ SymmetryEstimation<PointT, DescriptorT>::compute (pcl::Correspondences& correspo
 
 }  // namespace symmatch
 }  // namespace pcl
+
+#define PCL_INSTANTIATE_SymmetryEstimation(T, DescriptorT)                                                             \
+  template class pcl::symmatch::SymmetryEstimation<T, DescriptorT>;

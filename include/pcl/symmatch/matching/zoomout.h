@@ -10,6 +10,7 @@ namespace symmatch {
 
 /** \brief The spectral upsampling schedule of zoomOut: k = k_start, k_start + step, ...,
  * and k_end last (also when step does not reach it exactly).
+ * \ingroup symmatch
  */
 struct ZoomOutOptions
 {

@@ -10,6 +10,7 @@ namespace symmatch {
 
 /** \brief The Adam optimiser over a flat parameter vector, with PyTorch's update rule
  * (bias corrections applied to the step size and to sqrt(v) before eps is added).
+ * \ingroup symmatch
  */
 template <typename Scalar>
 class Adam

@@ -10,6 +10,7 @@ namespace symmatch {
 
 /** \brief How a cloud is brought to the frame the network was trained in; stored with the
  * model so that descriptors do not depend on where a cloud sits or in which unit it is.
+ * \ingroup symmatch
  */
 struct InputNormalization
 {

@@ -17,6 +17,7 @@ using VectorT = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
 /** \brief A linear layer's weight (out x in, row-major as PyTorch stores it) and bias,
  * viewed inside a flat parameter vector.
+ * \ingroup symmatch
  */
 template <typename Scalar>
 struct LinearView
@@ -25,7 +26,9 @@ struct LinearView
   Eigen::Map<const VectorT<Scalar>> bias;
 };
 
-/** \brief Gradient slots of a linear layer, same layout as LinearView. */
+/** \brief Gradient slots of a linear layer, same layout as LinearView.
+ * \ingroup symmatch
+ */
 template <typename Scalar>
 struct LinearGrad
 {
@@ -33,7 +36,9 @@ struct LinearGrad
   Eigen::Map<VectorT<Scalar>> bias;
 };
 
-/** \brief Batch-norm scale (gamma) and shift (beta). */
+/** \brief Batch-norm scale (gamma) and shift (beta).
+ * \ingroup symmatch
+ */
 template <typename Scalar>
 struct BatchNormView
 {
@@ -41,6 +46,9 @@ struct BatchNormView
   Eigen::Map<const VectorT<Scalar>> shift;
 };
 
+/** \brief Gradient slots of a batch-norm layer, same layout as BatchNormView.
+ * \ingroup symmatch
+ */
 template <typename Scalar>
 struct BatchNormGrad
 {
@@ -48,7 +56,9 @@ struct BatchNormGrad
   Eigen::Map<VectorT<Scalar>> shift;
 };
 
-/** \brief Running mean and (unbiased) variance of a batch-norm layer. */
+/** \brief Running mean and (unbiased) variance of a batch-norm layer.
+ * \ingroup symmatch
+ */
 template <typename Scalar>
 struct BatchNormStats
 {
@@ -56,7 +66,9 @@ struct BatchNormStats
   Eigen::Map<VectorT<Scalar>> var;
 };
 
-/** \brief What a training batch-norm + ReLU pass keeps for its backward pass. */
+/** \brief What a training batch-norm + ReLU pass keeps for its backward pass.
+ * \ingroup symmatch
+ */
 template <typename Scalar>
 struct BatchNormCache
 {

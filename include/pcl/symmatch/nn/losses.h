@@ -39,7 +39,9 @@ Scalar
 commSupLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& sym_x, const std::vector<int>& sym_y,
              RowMatrixT<Scalar>* ds = nullptr, Scalar weight = Scalar (1), int threads = 1);
 
-/** \brief Gradient slots of commUnsLoss; each is added to. */
+/** \brief Gradient slots of commUnsLoss; each is added to.
+ * \ingroup symmatch
+ */
 template <typename Scalar>
 struct CommUnsGrad
 {

@@ -2,6 +2,8 @@
 
 #include <pcl/symmatch/nn/layers.h>
 
+#include <pcl/memory.h>
+
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -19,6 +21,7 @@ namespace symmatch {
  * (-> global_widths), the global vector concatenated to every point's last per-point
  * feature, per-point head (-> head_widths), a last linear layer to embedding_size and
  * per-point L2 normalisation. Every hidden layer is linear + batch norm + ReLU.
+ * \ingroup symmatch
  */
 struct PointNetConfig
 {
@@ -51,13 +54,14 @@ struct PointNetConfig
  * head, output) the weight (out x in, row-major), the bias, and for hidden layers the
  * batch-norm scale and shift. Batch-norm running means and variances live in a separate
  * buffer vector, two per hidden layer.
+ * \ingroup symmatch
  */
 template <typename Scalar>
 class PointNet
 {
 public:
-  using Ptr = std::shared_ptr<PointNet<Scalar>>;
-  using ConstPtr = std::shared_ptr<const PointNet<Scalar>>;
+  using Ptr = shared_ptr<PointNet<Scalar>>;
+  using ConstPtr = shared_ptr<const PointNet<Scalar>>;
   using Matrix = MatrixT<Scalar>;
 
   /** \brief Everything a training forward pass keeps for the backward pass. */

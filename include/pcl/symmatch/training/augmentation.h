@@ -14,7 +14,9 @@ namespace symmatch {
 /** \brief The library's seeded generator (internal; its streams are part of a run's state). */
 class Random;
 
-/** \brief How the points of a training cloud are drawn from a shape's vertices. */
+/** \brief How the points of a training cloud are drawn from a shape's vertices.
+ * \ingroup symmatch
+ */
 enum class Subsampling
 {
   RANDOM,         //!< uniformly at random, without replacement
@@ -29,6 +31,7 @@ subsamplingName (Subsampling s);
 
 /** \brief How training clouds are drawn and perturbed, so that the model learns to cope with
  * what it meets at test time (noisy scans such as FAUST-N, stray points, unaligned bodies).
+ * \ingroup symmatch
  */
 struct AugmentationOptions
 {

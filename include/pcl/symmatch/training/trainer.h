@@ -17,6 +17,7 @@ namespace symmatch {
 
 /** \brief Everything that decides a training run's result. The defaults are the paper's:
  * Adam at 1e-4, 8 pairs of 3000 points a step, tau 0.3, the objective's gamma.
+ * \ingroup symmatch
  */
 struct TrainerOptions
 {
@@ -56,6 +57,7 @@ struct TrainerOptions
  * everything the next steps depend on, so a run restored from it continues exactly as the
  * uninterrupted run would have, bit for bit, with the same options and threads. The best
  * model by validation error (recordValidation) is kept alongside.
+ * \ingroup symmatch
  */
 class Trainer
 {

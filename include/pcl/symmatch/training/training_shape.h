@@ -17,6 +17,7 @@ constexpr int training_shape_neighbours = 16;
 /** \brief A dataset shape prepared for training: its vertices and, for every vertex, its place
  * in the dataset's shared rows, so that any vertex (not only a row vertex) has a ground-truth
  * partner on every other shape of the dataset and, with symmetry, on the shape itself.
+ * \ingroup symmatch
  */
 struct TrainingShape
 {

@@ -11,7 +11,9 @@ namespace symmatch {
 
 class Random;  // the library's seeded generator (internal)
 
-/** \brief What a training step minimises (method.md, "Losses"). */
+/** \brief What a training step minimises (method.md, "Losses").
+ * \ingroup symmatch
+ */
 enum class Objective
 {
   NN,        //!< L_NN
@@ -28,6 +30,7 @@ objectiveName (Objective objective);
 
 /** \brief How a soft map is held to its ground-truth map: wherever the objective has an L_NN
  * term (the pairwise map, and the self-maps of NN_NNSYM), that term is one of these.
+ * \ingroup symmatch
  */
 enum class MatchLoss
 {
@@ -47,6 +50,7 @@ defaultGamma (Objective objective);
 
 /** \brief One training pair: coordinates as the network sees them (already normalised) and
  * the ground truth. sym_x / sym_y are needed by SUP and NN_NNSYM only.
+ * \ingroup symmatch
  */
 template <typename Scalar>
 struct TrainingPair
@@ -56,6 +60,9 @@ struct TrainingPair
   std::vector<int> sym_x, sym_y;  //!< for each point, its symmetric point in the same cloud
 };
 
+/** \brief The objective of a step, its match loss and their constants (method.md, "Losses").
+ * \ingroup symmatch
+ */
 struct LossOptions
 {
   Objective objective = Objective::SUP;
@@ -70,7 +77,9 @@ struct LossOptions
   int flip_axis = 0;
 };
 
-/** \brief Batch means of the loss and of its two terms. */
+/** \brief Batch means of the loss and of its two terms.
+ * \ingroup symmatch
+ */
 struct LossValues
 {
   double total = 0, nn = 0, regularizer = 0;
@@ -79,6 +88,7 @@ struct LossValues
 /** \brief Forward, losses and backward of one batch of pairs through one network (Siamese:
  * every cloud of the batch, flipped ones included, goes through a single forward call, so
  * batch-norm statistics are over the whole batch). The batch loss is the mean over pairs.
+ * \ingroup symmatch
  */
 template <typename Scalar>
 class TrainingStep

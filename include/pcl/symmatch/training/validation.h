@@ -18,6 +18,7 @@ namespace symmatch {
  * To stay cheap enough to run every few hundred iterations it measures a fixed random
  * subset of the ground-truth rows on a fixed set of pairs; the geodesic distances from those
  * rows are computed once, by setShapes.
+ * \ingroup symmatch
  */
 class Validation
 {

@@ -8,6 +8,7 @@ namespace symmatch {
 
 /** \brief A line plot written as a standalone SVG file: curves with a legend, axes with
  * ticks, for the accuracy curves of the evaluation and the loss curves of training.
+ * \ingroup symmatch
  */
 class SvgPlot
 {
