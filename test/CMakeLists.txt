@@ -38,6 +38,8 @@ foreach(suite ${SYMMATCH_TEST_SUITES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600 LABELS "${labels}")
 endforeach()
+# test_model_file writes every shipped model back and compares the bytes.
+target_compile_definitions(test_model_file PRIVATE SYMMATCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
 # The programs' own library (apps/support/).
 target_link_libraries(test_command_line PRIVATE pcl_symmatch_programs)
 

@@ -502,3 +502,22 @@ TEST_F (ModelFileTest, UnloadableModelIsNotSaved)
   expectSameModel (*model_, *loaded);
   EXPECT_FALSE (directory_.hasTemporaryFiles ());
 }
+
+TEST_F (ModelFileTest, EveryShippedModelReadsAndWritesBackBitForBit)
+{
+  // The format and its reader and writer are one: a shipped model written back is the file
+  // it was read from, byte for byte.
+  std::size_t models = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator (SYMMATCH_MODELS_DIR)) {
+    if (entry.path ().extension () != ".model")
+      continue;
+    SCOPED_TRACE (entry.path ().string ());
+    std::string error;
+    const EmbeddingModel::Ptr model = loadModel (entry.path ().string (), error);
+    ASSERT_NE (nullptr, model) << error;
+    ASSERT_TRUE (saveModel (*model, path_, error)) << error;
+    EXPECT_EQ (readFile (entry.path ().string ()), readFile (path_));
+    ++models;
+  }
+  EXPECT_GE (models, 2u);
+}
