@@ -5,24 +5,17 @@
 #include "support/progress_bar.h"
 
 #include <pcl/symmatch/model_file.h>
-#include <pcl/symmatch/training/checkpoint.h>
 #include <pcl/symmatch/training/trainer.h>
+#include <pcl/symmatch/training/training_run.h>
 #include <pcl/symmatch/training/validation.h>
-#include <pcl/symmatch/visualization/svg_plot.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
 
 #include <atomic>
-#include <chrono>
-#include <cmath>
 #include <csignal>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <limits>
-#include <sstream>
+#include <cstdio>
 
 using namespace pcl::console;
 using namespace pcl::symmatch;
@@ -90,81 +83,21 @@ printUsage (const char* program)
               program);
 }
 
-struct LogRow
+/** \brief What the command line asks for: the trainer's and the run's options, and the rest. */
+struct Settings
 {
-  std::uint64_t iteration;
-  double loss, nn, regularizer, validation, seconds;
+  TrainerOptions trainer;
+  TrainingRunOptions run;
+  PointNetConfig config;
+  int validation_shapes = 8, validation_pairs = 20, validation_rows = 1000;
+  double memory_limit = 0.9 * program::physicalMemoryGb ();
+  EmbeddingModel::Ptr initial;
 };
 
-std::string
-logText (const std::vector<LogRow>& rows)
-{
-  std::string text = "iteration,loss,nn,regularizer,validation,seconds\n";
-  char line[256];
-  for (const LogRow& row : rows) {
-    std::snprintf (line, sizeof line, "%llu,%.6g,%.6g,%.6g,%.6g,%.1f\n", (unsigned long long)row.iteration, row.loss,
-                   row.nn, row.regularizer, row.validation, row.seconds);
-    text += line;
-  }
-  return text;
-}
-
-/** \brief The rows of a log written by an earlier part of this run, up to iteration. */
-std::vector<LogRow>
-readLog (const std::string& path, std::uint64_t iteration)
-{
-  std::vector<LogRow> rows;
-  std::ifstream in (path);
-  std::string line;
-  std::getline (in, line);  // header
-  while (std::getline (in, line)) {
-    LogRow row;
-    unsigned long long it;
-    if (std::sscanf (line.c_str (), "%llu,%lf,%lf,%lf,%lf,%lf", &it, &row.loss, &row.nn, &row.regularizer,
-                     &row.validation, &row.seconds) == 6 &&
-        it <= iteration) {
-      row.iteration = it;
-      rows.push_back (row);
-    }
-  }
-  return rows;
-}
-
-bool
-writePlots (const std::string& prefix, const std::vector<LogRow>& rows)
-{
-  std::vector<double> iterations, losses, validation_iterations, validations;
-  for (const LogRow& row : rows) {
-    iterations.push_back (double (row.iteration));
-    losses.push_back (row.loss);
-    if (std::isfinite (row.validation)) {
-      validation_iterations.push_back (double (row.iteration));
-      validations.push_back (100.0 * row.validation);
-    }
-  }
-  SvgPlot loss ("training loss", "iteration", "mean batch loss");
-  loss.addCurve ("loss", iterations, losses);
-  SvgPlot validation ("validation", "iteration", "mean geodesic error x100");
-  validation.addCurve ("validation", validation_iterations, validations);
-  std::string error;
-  if (loss.save (prefix + "_loss.svg", error) && validation.save (prefix + "_validation.svg", error))
-    return true;
-  print_error ("%s\n", error.c_str ());
-  return false;
-}
-
-}  // namespace
-
+/** \brief Reads and checks the command line; -1 to go on, else the exit code. */
 int
-main (int argc, char** argv)
+readSettings (int argc, char** argv, Settings& settings)
 {
-  const program::Processes processes (argc, argv);
-  if (processes.isUnsupported ()) {
-    print_error ("started by mpirun, but this program was built without MPI\n");
-    return 1;
-  }
-  if (!processes.isMain ())
-    pcl::console::setVerbosityLevel (pcl::console::L_ERROR);  // one process speaks
   std::vector<std::string> files;
   const int status = program::parseArguments (argc, argv,
                                               {"-data",
@@ -203,23 +136,25 @@ main (int argc, char** argv)
                                               {"-resume"}, 1, "one output model path", printUsage, files);
   if (status >= 0)
     return status;
-  std::string error;
-  const std::string output = files[0];
-  const std::string stem = output.size () > 6 && output.compare (output.size () - 6, 6, ".model") == 0
-                               ? output.substr (0, output.size () - 6)
-                               : output;
-  std::string objective = "sup", nn_loss = "position", subsampling = "random", schedule = "constant";
-  std::string checkpoint_path = stem + ".checkpoint", log_path = stem + ".csv", plot_prefix = stem, init_path;
+  TrainerOptions& options = settings.trainer;
+  TrainingRunOptions& run = settings.run;
+  run.output = files[0];
+  const std::string stem = run.output.size () > 6 && run.output.compare (run.output.size () - 6, 6, ".model") == 0
+                               ? run.output.substr (0, run.output.size () - 6)
+                               : run.output;
+  std::string objective = "sup", nn_loss = "position", subsampling = "random", schedule = "constant", init_path;
+  run.checkpoint = stem + ".checkpoint";
+  run.log = stem + ".csv";
+  run.plot_prefix = stem;
   parse_argument (argc, argv, "-objective", objective);
   parse_argument (argc, argv, "-nn_loss", nn_loss);
   parse_argument (argc, argv, "-subsampling", subsampling);
   parse_argument (argc, argv, "-schedule", schedule);
-  parse_argument (argc, argv, "-checkpoint", checkpoint_path);
-  parse_argument (argc, argv, "-log", log_path);
-  parse_argument (argc, argv, "-plot", plot_prefix);
+  parse_argument (argc, argv, "-checkpoint", run.checkpoint);
+  parse_argument (argc, argv, "-log", run.log);
+  parse_argument (argc, argv, "-plot", run.plot_prefix);
   parse_argument (argc, argv, "-init", init_path);
 
-  TrainerOptions options;
   if (!parseObjective (objective, options.loss.objective)) {
     print_error ("unknown objective '%s' (sup, unsup, nn or nn_nnsym)\n", objective.c_str ());
     return 1;
@@ -242,21 +177,21 @@ main (int argc, char** argv)
       !program::readOption (argc, argv, "-rotation", 0.0, options.augmentation.rotation) ||
       !program::readOption (argc, argv, "-mirror", 0.0, options.augmentation.mirror))
     return 1;
-  int k = 20, iterations = 10000, comm_rows = 256, validation_shapes = 8, validation_pairs = 20, validation_rows = 1000,
-      validate_every = 250, checkpoint_every = 100, seed = 1, threads = 0;
-  double minutes = 0.0, memory_limit = 0.9 * program::physicalMemoryGb ();
-  if (!program::readOption (argc, argv, "-minutes", 0.0, minutes) ||
-      !program::readOption (argc, argv, "-memory_limit", 0.0, memory_limit) ||
-      !program::readOption (argc, argv, "-k", 1, k) || !program::readOption (argc, argv, "-pairs", 1, options.pairs) ||
+  int iterations = 10000, comm_rows = 256, validate_every = 250, checkpoint_every = 100, seed = 1;
+  if (!program::readOption (argc, argv, "-minutes", 0.0, run.minutes) ||
+      !program::readOption (argc, argv, "-memory_limit", 0.0, settings.memory_limit) ||
+      !program::readOption (argc, argv, "-k", 1, settings.config.embedding_size) ||
+      !program::readOption (argc, argv, "-pairs", 1, options.pairs) ||
       !program::readOption (argc, argv, "-points", 2, options.points) ||
       !program::readOption (argc, argv, "-iterations", 1, iterations) ||
       !program::readOption (argc, argv, "-comm_rows", 1, comm_rows) ||
-      !program::readOption (argc, argv, "-validation_shapes", 2, validation_shapes) ||
-      !program::readOption (argc, argv, "-validation_pairs", 1, validation_pairs) ||
-      !program::readOption (argc, argv, "-validation_rows", 1, validation_rows) ||
+      !program::readOption (argc, argv, "-validation_shapes", 2, settings.validation_shapes) ||
+      !program::readOption (argc, argv, "-validation_pairs", 1, settings.validation_pairs) ||
+      !program::readOption (argc, argv, "-validation_rows", 1, settings.validation_rows) ||
       !program::readOption (argc, argv, "-validate_every", 1, validate_every) ||
       !program::readOption (argc, argv, "-checkpoint_every", 1, checkpoint_every) ||
-      !program::readOption (argc, argv, "-seed", 0, seed) || !program::readOption (argc, argv, "-threads", 0, threads))
+      !program::readOption (argc, argv, "-seed", 0, seed) ||
+      !program::readOption (argc, argv, "-threads", 0, options.threads))
     return 1;
   if (schedule != "constant" && schedule != "cosine") {
     print_error ("unknown schedule '%s' (constant or cosine)\n", schedule.c_str ());
@@ -265,51 +200,56 @@ main (int argc, char** argv)
   options.cosine_iterations = schedule == "cosine" ? std::uint64_t (iterations) : 0;
   options.loss.comm_rows = comm_rows;
   options.seed = std::uint64_t (seed);
-  options.threads = threads;
+  run.iterations = std::uint64_t (iterations);
+  run.validate_every = std::uint64_t (validate_every);
+  run.checkpoint_every = std::uint64_t (checkpoint_every);
+  run.resume = find_switch (argc, argv, "-resume");
+  std::string error;
   if (!options.check (error)) {
     print_error ("%s\n", error.c_str ());
     return 1;
   }
   // Outputs that cannot be written are found now, not after hours of training.
-  for (const std::string& path : {output, checkpoint_path, log_path, plot_prefix + "_loss.svg"})
+  for (const std::string& path : {run.output, run.checkpoint, run.log, run.plot_prefix + "_loss.svg"})
     if (!program::checkOutputFolder (path))
       return 1;
-  const bool resume = find_switch (argc, argv, "-resume");
-  std::error_code code;
-  if (!resume && std::filesystem::exists (checkpoint_path, code)) {
-    print_error ("%s exists: continue that run with -resume, or remove it to start again\n", checkpoint_path.c_str ());
+  if (!run.check (error)) {
+    print_error ("%s\n", error.c_str ());
     return 1;
   }
   // A resumed run's weights are the checkpoint's; an initial model would be silently ignored.
-  if (resume && !init_path.empty ()) {
+  if (run.resume && !init_path.empty ()) {
     print_error ("-init starts a run and -resume continues one: give one of them\n");
     return 1;
   }
-  EmbeddingModel::Ptr initial;
-  if (!init_path.empty () && !(initial = loadModel (init_path, error))) {
+  if (!init_path.empty () && !(settings.initial = loadModel (init_path, error))) {
     print_error ("-init: %s\n", error.c_str ());
     return 1;
   }
+  return -1;
+}
 
-  // The data: training shapes, and the last ones of the split held out for validation.
-  DatasetDescription dataset;
-  std::string dataset_name;
+/** \brief The training shapes, and the last validation_shapes of the split held out; the
+ * timer starts once the dataset is found.
+ */
+bool
+loadShapes (int argc, char** argv, int validation_shapes, pcl::console::TicToc& timer, DatasetDescription& dataset,
+            std::vector<TrainingShape>& training, std::vector<DatasetShape>& held_out)
+{
+  std::string dataset_name, error;
   if (!program::readDataset (argc, argv, {}, dataset_name, dataset))
-    return 1;
+    return false;
   if (dataset.train.size () < std::size_t (validation_shapes) + 2) {
     print_error ("%s has %zu training shapes: too few to hold out %d for validation\n", dataset.name.c_str (),
                  dataset.train.size (), validation_shapes);
-    return 1;
+    return false;
   }
-  pcl::console::TicToc timer;
   timer.tic ();
-  std::vector<TrainingShape> training;
-  std::vector<DatasetShape> held_out;
   for (std::size_t i = 0; i < dataset.train.size (); ++i) {
     DatasetShape shape;
     if (!loadDatasetShape (dataset, dataset.train[i], shape, error)) {
       print_error ("%s\n", error.c_str ());
-      return 1;
+      return false;
     }
     if (i + std::size_t (validation_shapes) >= dataset.train.size ()) {
       held_out.push_back (std::move (shape));
@@ -318,20 +258,59 @@ main (int argc, char** argv)
     TrainingShape prepared;
     if (!makeTrainingShape (shape, prepared, error)) {
       print_error ("%s: %s\n", shape.name.c_str (), error.c_str ());
-      return 1;
+      return false;
     }
     training.push_back (std::move (prepared));
   }
-  // The network sees every cloud at one scale whatever the data's unit, so that L_NN, a squared
-  // length, weighs the same against the unit-free regularisers and gamma means the same on any
-  // data: the scale of FAUST-R's training shapes (their mean RMS radius, a body about 1 tall),
-  // the data the paper set gamma on and the models in models/ were trained on.
-  InputNormalization normalization;
-  normalization.target_rms = 0.3229708f;
-  PointNetConfig config;
-  config.embedding_size = k;
-  Trainer trainer (options, config, normalization);
-  if ((initial && !trainer.setInitialModel (*initial, error)) || !trainer.setShapes (std::move (training), error) ||
+  return true;
+}
+
+/** \brief This process's speed: wall time per iteration, the steps alone, the steps after the first. */
+void
+printSpeed (const TrainingRun& run, const Trainer& trainer)
+{
+  const std::uint64_t done = trainer.getIteration () - run.getFirstIteration ();
+  if (done == 0)
+    return;
+  // A process's first step also allocates the step's buffers; the others are what the
+  // numeric core's benchmark predicts (it, too, times the steps after a first one).
+  char after_first[64] = "";
+  if (done > 1)
+    std::snprintf (after_first, sizeof after_first, "; after the first step %.3f s",
+                   (run.getStepSeconds () - run.getFirstStepSeconds ()) / double (done - 1));
+  const double seconds = run.getElapsedSeconds () - run.getSecondsBefore ();
+  print_info ("%llu iterations in %.0f s: %.3f s each, the steps alone %.3f s (%.1f GFLOP/s)%s\n",
+              (unsigned long long)done, seconds, seconds / double (done), run.getStepSeconds () / double (done),
+              trainer.getStepFlops () * double (done) / run.getStepSeconds () * 1e-9, after_first);
+}
+
+}  // namespace
+
+int
+main (int argc, char** argv)
+{
+  const program::Processes processes (argc, argv);
+  if (processes.isUnsupported ()) {
+    print_error ("started by mpirun, but this program was built without MPI\n");
+    return 1;
+  }
+  if (!processes.isMain ())
+    pcl::console::setVerbosityLevel (pcl::console::L_ERROR);  // one process speaks
+  Settings settings;
+  const int status = readSettings (argc, argv, settings);
+  if (status >= 0)
+    return status;
+  const TrainerOptions& options = settings.trainer;
+  pcl::console::TicToc timer;
+  DatasetDescription dataset;
+  std::vector<TrainingShape> training;
+  std::vector<DatasetShape> held_out;
+  if (!loadShapes (argc, argv, settings.validation_shapes, timer, dataset, training, held_out))
+    return 1;
+  std::string error;
+  Trainer trainer (options, settings.config, trainingNormalization ());
+  if ((settings.initial && !trainer.setInitialModel (*settings.initial, error)) ||
+      !trainer.setShapes (std::move (training), error) ||
       (processes.getSize () > 1 &&
        !trainer.setDataParallel (processes.getRank (), processes.getSize (), processes.getReducer (), error))) {
     print_error ("%s\n", error.c_str ());
@@ -339,136 +318,64 @@ main (int argc, char** argv)
   }
   // Nothing of a step is allocated yet: refuse one that would not fit.
   const double gigabyte = 1024.0 * 1024.0 * 1024.0, step_gb = trainer.getStepBytes () / gigabyte;
-  if (step_gb > memory_limit) {
+  if (step_gb > settings.memory_limit) {
     print_error ("%d pairs of %d points need about %.1f GB a step%s, more than the memory limit of %.1f GB "
                  "(-memory_limit): use fewer -points or -pairs\n",
-                 options.pairs, options.points, step_gb, processes.getSize () > 1 ? " per process" : "", memory_limit);
+                 options.pairs, options.points, step_gb, processes.getSize () > 1 ? " per process" : "",
+                 settings.memory_limit);
     return 1;
   }
   Validation validation;
-  if (!validation.setShapes (std::move (held_out), std::size_t (validation_pairs), std::size_t (validation_rows),
-                             options.seed + 3, error)) {
+  if (!validation.setShapes (std::move (held_out), std::size_t (settings.validation_pairs),
+                             std::size_t (settings.validation_rows), options.seed + 3, error)) {
     print_error ("%s\n", error.c_str ());
     return 1;
   }
   print_info ("%s: %zu training shapes, %zu validation pairs of %zu rows; %.1f s\n", dataset.name.c_str (),
-              dataset.train.size () - std::size_t (validation_shapes), validation.getPairCount (),
+              dataset.train.size () - std::size_t (settings.validation_shapes), validation.getPairCount (),
               validation.getRowCount (), timer.toc () / 1000.0);
 
-  std::vector<LogRow> log;
-  if (resume) {
-    if (!loadCheckpoint (trainer, checkpoint_path, error)) {
-      print_error ("%s\n", error.c_str ());
-      return 1;
-    }
-    log = readLog (log_path, trainer.getIteration ());
+  TrainingRun run (trainer, settings.run);
+  run.setValidator ([&] (const EmbeddingModel& model, double& value, std::string& reason) {
+    return validation.evaluate (model, trainer.getOptions ().threads, value, reason);
+  });
+  run.setProcess (processes.getRank (), [&] (int flags) { return processes.agree (flags); });
+  run.setStopRequest ([] { return stop_signal != 0; });
+  if (!run.start (error)) {
+    print_error ("%s\n", error.c_str ());
+    return 1;
+  }
+  if (settings.run.resume)
     print_info ("resumed at iteration %llu (best validation %.4f at %llu)\n",
                 (unsigned long long)trainer.getIteration (), trainer.getBestError (),
                 (unsigned long long)trainer.getBestIteration ());
-  }
   print_info ("training %s, %d process%s\n", trainer.getOptions ().describe ().c_str (), processes.getSize (),
               processes.getSize () > 1 ? "es" : "");
 
   std::signal (SIGINT, onSignal);
   std::signal (SIGTERM, onSignal);
-  const auto start = std::chrono::steady_clock::now ();
-  const double seconds_before = log.empty () ? 0.0 : log.back ().seconds;
-  const auto elapsed = [&] {
-    return seconds_before + std::chrono::duration<double> (std::chrono::steady_clock::now () - start).count ();
-  };
-  const auto writeBest = [&] {
-    if (!processes.isMain ())
-      return true;
-    const EmbeddingModel::Ptr best = trainer.getBestModel ();
-    if (!saveModel (*best, output, error)) {
-      print_error ("%s\n", error.c_str ());
-      return false;
-    }
-    return true;
-  };
-  const auto validate = [&] (LogRow& row) {
-    if (!processes.isMain ())
-      return true;
-    if (!validation.evaluate (trainer.getModel (), trainer.getOptions ().threads, row.validation, error)) {
-      print_error ("%s\n", error.c_str ());
-      return false;
-    }
-    return !trainer.recordValidation (row.validation) || writeBest ();
-  };
-  const auto checkpoint = [&] {
-    if (!processes.isMain ())
-      return true;
-    if (!saveCheckpoint (trainer, checkpoint_path, error)) {
-      print_error ("%s\n", error.c_str ());
-      return false;
-    }
-    return program::writeTextFile (log_path, logText (log)) && writePlots (plot_prefix, log);
-  };
-
-  const std::uint64_t first = trainer.getIteration ();
-  program::ProgressBar progress (std::size_t (iterations), "iterations", std::size_t (first),
-                                 minutes > 0 ? 60.0 * minutes - seconds_before
-                                             : std::numeric_limits<double>::infinity ());
-  LossValues sum;
-  int summed = 0;
-  double step_seconds = 0.0;  // in this process, steps alone
-  // A process's first step also allocates the step's buffers; the others are what the
-  // numeric core's benchmark predicts (it, too, times the steps after a first one).
-  double first_step_seconds = 0.0;
-  bool out_of_time = false, stopped = false;
-  while (trainer.getIteration () < std::uint64_t (iterations) && !stopped && !out_of_time) {
-    LossValues values;
-    const auto step_start = std::chrono::steady_clock::now ();
-    if (!trainer.step (values, error)) {
+  program::ProgressBar progress (std::size_t (settings.run.iterations), "iterations",
+                                 std::size_t (run.getFirstIteration ()), run.getSecondsLeft ());
+  while (!run.isDone ()) {
+    TrainingRunStep step;
+    if (!run.step (step, error)) {
       print_error ("%s\n", error.c_str ());
       return processes.fail ();
     }
-    const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - step_start).count ();
-    if (trainer.getIteration () == first + 1)
-      first_step_seconds = seconds;
-    step_seconds += seconds;
-    sum.total += values.total;
-    sum.nn += values.nn;
-    sum.regularizer += values.regularizer;
-    ++summed;
-    const std::uint64_t it = trainer.getIteration ();
-    // The main process's clock decides, and a signal to any process stops all of them.
-    const int flags = processes.agree ((stop_signal ? 1 : 0) |
-                                       (processes.isMain () && minutes > 0 && elapsed () >= 60.0 * minutes ? 2 : 0));
-    stopped = flags & 1;
-    out_of_time = flags & 2;
-    const bool last = it == std::uint64_t (iterations) || out_of_time || stopped;
-    if (it % std::uint64_t (validate_every) == 0 || it % std::uint64_t (checkpoint_every) == 0 || last) {
-      LogRow row{it, sum.total / summed, sum.nn / summed, sum.regularizer / summed, NAN, elapsed ()};
-      if ((it % std::uint64_t (validate_every) == 0 || last) && !validate (row))
-        return processes.fail ();
-      log.push_back (row);
-      sum = LossValues ();
-      summed = 0;
-      if (!checkpoint ())
-        return processes.fail ();
-    }
-    char status[96];
-    std::snprintf (status, sizeof status, "loss %.4f, best validation %.4f", values.total, trainer.getBestError ());
+    char line[96];
+    std::snprintf (line, sizeof line, "loss %.4f, best validation %.4f", step.values.total, trainer.getBestError ());
     if (processes.isMain ())
-      progress.update (std::size_t (it), status);
+      progress.update (std::size_t (step.iteration), line);
   }
-  if (!writeBest ())
+  if (!run.writeBestModel (error)) {
+    print_error ("%s\n", error.c_str ());
     return 1;
-  const std::uint64_t done = trainer.getIteration () - first;
-  if (done > 0) {
-    char after_first[64] = "";
-    if (done > 1)
-      std::snprintf (after_first, sizeof after_first, "; after the first step %.3f s",
-                     (step_seconds - first_step_seconds) / double (done - 1));
-    print_info ("%llu iterations in %.0f s: %.3f s each, the steps alone %.3f s (%.1f GFLOP/s)%s\n",
-                (unsigned long long)done, elapsed () - seconds_before, (elapsed () - seconds_before) / double (done),
-                step_seconds / double (done), trainer.getStepFlops () * double (done) / step_seconds * 1e-9,
-                after_first);
   }
+  printSpeed (run, trainer);
   print_info ("best validation error %.4f (x100: %.2f) at iteration %llu; wrote %s\n", trainer.getBestError (),
-              100.0 * trainer.getBestError (), (unsigned long long)trainer.getBestIteration (), output.c_str ());
-  if (stopped) {
+              100.0 * trainer.getBestError (), (unsigned long long)trainer.getBestIteration (),
+              settings.run.output.c_str ());
+  if (run.isStopped ()) {
     const int signal = stop_signal ? int (stop_signal) : SIGTERM;  // another process got it
     if (processes.isMain ())
       print_error ("stopped by signal %d at iteration %llu; the checkpoint is written, continue with -resume\n", signal,

@@ -26,7 +26,7 @@ set(SYMMATCH_VISUALIZATION_SOURCES visualization/svg_plot.cpp)
 set(SYMMATCH_EVALUATION_SOURCES evaluation/geodesic_error.cpp evaluation/map_error.cpp)
 set(SYMMATCH_TRAINING_SOURCES training/augmentation.cpp training/training_shape.cpp
   training/training_pair_sampler.cpp training/training_step.cpp training/validation.cpp training/trainer.cpp
-  training/checkpoint.cpp)
+  training/checkpoint.cpp training/training_run.cpp)
 
 add_library(pcl_symmatch SHARED ${SYMMATCH_COMMON_SOURCES} ${SYMMATCH_NN_SOURCES} ${SYMMATCH_MODEL_SOURCES}
   ${SYMMATCH_FEATURES_SOURCES} ${SYMMATCH_IO_SOURCES} ${SYMMATCH_GEOMETRY_SOURCES} ${SYMMATCH_MATCHING_SOURCES}

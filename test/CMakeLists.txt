@@ -22,7 +22,7 @@ set(SYMMATCH_TEST_SUITES
   visualization/test_svg_plot
   evaluation/test_geodesic_error evaluation/test_map_error
   training/test_augmentation training/test_training_shape training/test_training_pair_sampler
-  training/test_training_step training/test_trainer
+  training/test_training_step training/test_trainer training/test_training_run
   apps/test_command_line apps/test_apps apps/test_eval_app apps/test_train_app apps/test_bad_input_sweep)
 foreach(suite ${SYMMATCH_TEST_SUITES})
   get_filename_component(name ${suite} NAME)

@@ -6,6 +6,7 @@
 
 #include "support/temporary_directory.h"
 #include "support/thread_sum.h"
+#include "support/training_shapes.h"
 
 #include <gtest/gtest.h>
 
@@ -19,34 +20,6 @@
 using namespace pcl::symmatch;
 
 namespace {
-
-/** \brief A synthetic figure in a pose as a training shape: one vertex order, known mirror. */
-TrainingShape
-figureShape (const SyntheticFigure& figure, std::uint64_t pose_seed, bool with_symmetry)
-{
-  TrainingShape shape;
-  shape.name = "pose" + std::to_string (pose_seed);
-  const Eigen::MatrixXf points = figure.computePoints (FigurePose::randomPose (pose_seed, 0.6f));
-  for (Eigen::Index i = 0; i < points.rows (); ++i)
-    shape.vertices.push_back (pcl::PointXYZ (points (i, 0), points (i, 1), points (i, 2)));
-  shape.row_of_vertex.resize (points.rows ());
-  std::iota (shape.row_of_vertex.begin (), shape.row_of_vertex.end (), 0);
-  shape.row_vertex = shape.row_of_vertex;
-  if (with_symmetry)
-    shape.symmetric_vertex = figure.getSymmetry ();
-  return shape;
-}
-
-PointNetConfig
-smallNetwork ()
-{
-  PointNetConfig config;
-  config.point_widths = {16, 32};
-  config.global_widths = {32};
-  config.head_widths = {32};
-  config.embedding_size = 8;
-  return config;
-}
 
 class TrainerTest : public ::testing::Test
 {
@@ -65,7 +38,7 @@ protected:
   {
     std::vector<TrainingShape> result;
     for (std::uint64_t pose = 1; pose <= 4; ++pose)
-      result.push_back (figureShape (figure_, pose, with_symmetry));
+      result.push_back (test::figureShape (figure_, pose, with_symmetry));
     return result;
   }
 
@@ -73,7 +46,7 @@ protected:
   std::unique_ptr<Trainer>
   trained (int steps, const TrainerOptions& options) const
   {
-    auto trainer = std::make_unique<Trainer> (options, smallNetwork (), InputNormalization ());
+    auto trainer = std::make_unique<Trainer> (options, test::smallNetwork (), InputNormalization ());
     std::string error;
     EXPECT_TRUE (trainer->setShapes (shapes (), error)) << error;
     LossValues values;
@@ -102,7 +75,7 @@ TEST_F (TrainerTest, ResumedRunEqualsTheUninterruptedRunBitForBit)
     const std::string path = directory_.path () + "/run.checkpoint";
     std::string error;
     ASSERT_TRUE (saveCheckpoint (*first_half, path, error)) << error;
-    Trainer resumed (options, smallNetwork (), InputNormalization ());
+    Trainer resumed (options, test::smallNetwork (), InputNormalization ());
     ASSERT_TRUE (resumed.setShapes (shapes (), error)) << error;
     ASSERT_TRUE (loadCheckpoint (resumed, path, error)) << error;
     EXPECT_EQ (resumed.getIteration (), 3u);
@@ -124,7 +97,7 @@ TEST_F (TrainerTest, DataParallelRunTakesTheStepsOfOneProcess)
     options.loss.comm_rows = 32;
     options.pairs = 3;  // split 1 + 2: the shares need not be equal
     options.threads = 1;
-    Trainer single (options, smallNetwork (), InputNormalization ());
+    Trainer single (options, test::smallNetwork (), InputNormalization ());
     std::string error;
     ASSERT_TRUE (single.setShapes (shapes (), error)) << error;
     LossValues single_values;
@@ -135,7 +108,7 @@ TEST_F (TrainerTest, DataParallelRunTakesTheStepsOfOneProcess)
     test::ThreadSum<float> sum (2);
     std::vector<std::unique_ptr<Trainer>> ranks;
     for (int rank = 0; rank < 2; ++rank) {
-      ranks.push_back (std::make_unique<Trainer> (options, smallNetwork (), InputNormalization ()));
+      ranks.push_back (std::make_unique<Trainer> (options, test::smallNetwork (), InputNormalization ()));
       ASSERT_TRUE (ranks.back ()->setShapes (shapes (), error)) << error;
       ASSERT_TRUE (ranks.back ()->setDataParallel (
           rank, 2, [&sum, rank] (float* values, std::size_t count) { sum.sum (rank, values, count); }, error))
@@ -166,14 +139,14 @@ TEST_F (TrainerTest, DataParallelRunTakesTheStepsOfOneProcess)
     EXPECT_EQ (losses[0], losses[1]);
   }
   std::string error;
-  Trainer trainer (options_, smallNetwork (), InputNormalization ());
+  Trainer trainer (options_, test::smallNetwork (), InputNormalization ());
   EXPECT_FALSE (trainer.setDataParallel (0, 3, {}, error));  // 2 pairs for 3 processes
   EXPECT_FALSE (trainer.setDataParallel (2, 2, {}, error));
 }
 
 TEST_F (TrainerTest, TheLossFallsAndTheBestModelIsKept)
 {
-  Trainer trainer (options_, smallNetwork (), InputNormalization ());
+  Trainer trainer (options_, test::smallNetwork (), InputNormalization ());
   std::string error;
   ASSERT_TRUE (trainer.setShapes (shapes (), error)) << error;
   double early = 0.0, late = 0.0;
@@ -206,26 +179,26 @@ TEST_F (TrainerTest, CheckpointsOfOtherRunsAndDamagedFilesAreRefused)
 
   TrainerOptions other = options_;
   other.learning_rate = 2e-3;
-  Trainer different_options (other, smallNetwork (), InputNormalization ());
+  Trainer different_options (other, test::smallNetwork (), InputNormalization ());
   ASSERT_TRUE (different_options.setShapes (shapes (), error));
   EXPECT_FALSE (loadCheckpoint (different_options, path, error));
   EXPECT_NE (error.find ("other options"), std::string::npos) << error;
 
-  Trainer different_shapes (options_, smallNetwork (), InputNormalization ());
+  Trainer different_shapes (options_, test::smallNetwork (), InputNormalization ());
   std::vector<TrainingShape> moved = shapes ();
   moved[1].vertices[0].x += 0.01f;
   ASSERT_TRUE (different_shapes.setShapes (moved, error));
   EXPECT_FALSE (loadCheckpoint (different_shapes, path, error));
   EXPECT_NE (error.find ("other shapes"), std::string::npos) << error;
 
-  PointNetConfig wider = smallNetwork ();
+  PointNetConfig wider = test::smallNetwork ();
   wider.head_widths = {48};
   Trainer different_network (options_, wider, InputNormalization ());
   ASSERT_TRUE (different_network.setShapes (shapes (), error));
   EXPECT_FALSE (loadCheckpoint (different_network, path, error));
   EXPECT_NE (error.find ("network differs"), std::string::npos) << error;
 
-  Trainer fresh (options_, smallNetwork (), InputNormalization ());
+  Trainer fresh (options_, test::smallNetwork (), InputNormalization ());
   ASSERT_TRUE (fresh.setShapes (shapes (), error));
   const std::string before = fresh.serializeState ();
   std::string bytes;
@@ -255,7 +228,7 @@ TEST_F (TrainerTest, CosineScheduleFallsFromTheLearningRateToZeroAndStops)
 {
   TrainerOptions options = options_;
   options.cosine_iterations = 4;
-  Trainer trainer (options, smallNetwork (), InputNormalization ());
+  Trainer trainer (options, test::smallNetwork (), InputNormalization ());
   std::string error;
   ASSERT_TRUE (trainer.setShapes (shapes (), error)) << error;
   const double expected[] = {1e-3, 1e-3 * (1 + std::sqrt (0.5)) / 2, 0.5e-3, 1e-3 * (1 - std::sqrt (0.5)) / 2, 0.0};
@@ -275,7 +248,7 @@ TEST_F (TrainerTest, CosineScheduleFallsFromTheLearningRateToZeroAndStops)
              trained (1, options_)->getModel ().getNetwork ().getParameters ());
   EXPECT_NE (trained (2, options)->getModel ().getNetwork ().getParameters (),
              trained (2, options_)->getModel ().getNetwork ().getParameters ());
-  EXPECT_EQ (Trainer (options_, smallNetwork (), InputNormalization ()).getLearningRate (), 1e-3);
+  EXPECT_EQ (Trainer (options_, test::smallNetwork (), InputNormalization ()).getLearningRate (), 1e-3);
   // A checkpoint of one schedule does not resume another.
   EXPECT_NE (options.describe (), options_.describe ());
 }
@@ -300,7 +273,7 @@ TEST_F (TrainerTest, StatesWithDamagedOptimiserMomentsAreRefused)
     ByteWriter writer;
     writer.f32 (bad);
     damaged.replace (second, 4, writer.bytes ());
-    Trainer fresh (options_, smallNetwork (), InputNormalization ());
+    Trainer fresh (options_, test::smallNetwork (), InputNormalization ());
     ASSERT_TRUE (fresh.setShapes (shapes (), error)) << error;
     const std::string before = fresh.serializeState ();
     EXPECT_FALSE (fresh.deserializeState (damaged, error)) << bad;
@@ -313,21 +286,21 @@ TEST_F (TrainerTest, StatesWithDamagedOptimiserMomentsAreRefused)
 TEST_F (TrainerTest, ObjectivesThatNeedSymmetryRefuseShapesWithoutIt)
 {
   std::string error;
-  Trainer supervised (options_, smallNetwork (), InputNormalization ());
+  Trainer supervised (options_, test::smallNetwork (), InputNormalization ());
   EXPECT_FALSE (supervised.setShapes (shapes (false), error));
   EXPECT_NE (error.find ("needs symmetry"), std::string::npos) << error;
   TrainerOptions options = options_;
   options.loss.objective = Objective::UNSUP;
-  Trainer unsupervised (options, smallNetwork (), InputNormalization ());
+  Trainer unsupervised (options, test::smallNetwork (), InputNormalization ());
   EXPECT_TRUE (unsupervised.setShapes (shapes (false), error)) << error;
   options.augmentation.mirror = 0.5;
-  Trainer mirroring (options, smallNetwork (), InputNormalization ());
+  Trainer mirroring (options, test::smallNetwork (), InputNormalization ());
   EXPECT_FALSE (mirroring.setShapes (shapes (false), error));
   EXPECT_NE (error.find ("mirror augmentation needs symmetry"), std::string::npos) << error;
-  EXPECT_FALSE (unsupervised.setShapes ({figureShape (figure_, 1, false)}, error));
+  EXPECT_FALSE (unsupervised.setShapes ({test::figureShape (figure_, 1, false)}, error));
   EXPECT_NE (error.find ("at least 2 shapes"), std::string::npos) << error;
   LossValues values;
-  Trainer empty (options, smallNetwork (), InputNormalization ());
+  Trainer empty (options, test::smallNetwork (), InputNormalization ());
   EXPECT_FALSE (empty.step (values, error));
 }
 
@@ -335,7 +308,7 @@ TEST_F (TrainerTest, AnInitialModelIsWhereTheRunStarts)
 {
   const auto donor = trained (3, options_);
   const PointNet<float>& trained_network = donor->getModel ().getNetwork ();
-  Trainer fine (options_, smallNetwork (), InputNormalization ());
+  Trainer fine (options_, test::smallNetwork (), InputNormalization ());
   std::string error;
   ASSERT_TRUE (fine.setShapes (shapes (), error)) << error;
   ASSERT_NE (fine.getModel ().getNetwork ().getParameters (), trained_network.getParameters ());
@@ -347,7 +320,7 @@ TEST_F (TrainerTest, AnInitialModelIsWhereTheRunStarts)
   EXPECT_FALSE (fine.setInitialModel (donor->getModel (), error));
   EXPECT_NE (error.find ("before the first iteration"), std::string::npos) << error;
 
-  PointNetConfig other = smallNetwork ();
+  PointNetConfig other = test::smallNetwork ();
   other.embedding_size = 4;
   Trainer narrow (options_, other, InputNormalization ());
   const std::vector<float> before = narrow.getModel ().getNetwork ().getParameters ();
@@ -356,7 +329,7 @@ TEST_F (TrainerTest, AnInitialModelIsWhereTheRunStarts)
   EXPECT_EQ (narrow.getModel ().getNetwork ().getParameters (), before);
   InputNormalization scaled;
   scaled.target_rms = 0.5f;
-  Trainer rescaled (options_, smallNetwork (), scaled);
+  Trainer rescaled (options_, test::smallNetwork (), scaled);
   EXPECT_FALSE (rescaled.setInitialModel (donor->getModel (), error));
   EXPECT_NE (error.find ("normalises its input"), std::string::npos) << error;
 }
