@@ -23,7 +23,8 @@ set(SYMMATCH_GEOMETRY_SOURCES geometry/geodesic_distance.cpp geometry/laplace_be
 set(SYMMATCH_MATCHING_SOURCES matching/nearest_rows.cpp matching/zoomout.cpp)
 set(SYMMATCH_DATA_SOURCES data/dataset.cpp data/synthetic_figure.cpp)
 set(SYMMATCH_VISUALIZATION_SOURCES visualization/svg_plot.cpp)
-set(SYMMATCH_EVALUATION_SOURCES evaluation/geodesic_error.cpp evaluation/map_error.cpp)
+set(SYMMATCH_EVALUATION_SOURCES evaluation/geodesic_error.cpp evaluation/map_error.cpp evaluation/descriptor_methods.cpp
+  evaluation/evaluation.cpp)
 set(SYMMATCH_TRAINING_SOURCES training/augmentation.cpp training/training_shape.cpp
   training/training_pair_sampler.cpp training/training_step.cpp training/validation.cpp training/trainer.cpp
   training/checkpoint.cpp)

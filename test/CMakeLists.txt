@@ -20,7 +20,7 @@ set(SYMMATCH_TEST_SUITES
   matching/test_nearest_rows matching/test_zoomout
   data/test_dataset data/test_synthetic_figure
   visualization/test_svg_plot
-  evaluation/test_geodesic_error evaluation/test_map_error
+  evaluation/test_geodesic_error evaluation/test_map_error evaluation/test_evaluation
   training/test_augmentation training/test_training_shape training/test_training_pair_sampler
   training/test_training_step training/test_trainer
   apps/test_command_line apps/test_apps apps/test_eval_app apps/test_train_app apps/test_bad_input_sweep)

@@ -199,6 +199,18 @@ private:
 
 }  // namespace
 
+double
+surfaceArea (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles)
+{
+  double area = 0.0;
+  for (const Eigen::Vector3i& t : triangles) {
+    const Eigen::Vector3f a = vertices[t[0]].getVector3fMap (), b = vertices[t[1]].getVector3fMap (),
+                          c = vertices[t[2]].getVector3fMap ();
+    area += 0.5 * double ((b - a).cross (c - a).norm ());
+  }
+  return area;
+}
+
 bool
 meshLaplacian (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles,
                MeshLaplacian& laplacian, std::string& error)

@@ -1,9 +1,9 @@
 #pragma once
 
+#include <pcl/symmatch/geometry/reflection.h>
 #include <pcl/symmatch/impl/embedding_correspondence_estimation.hpp>
 #include <pcl/symmatch/symmetry_estimation.h>
 
-#include <pcl/common/centroid.h>
 #include <pcl/console/print.h>
 
 namespace pcl {
@@ -31,14 +31,11 @@ SymmetryEstimation<PointT, DescriptorT>::compute (pcl::Correspondences& correspo
     PCL_ERROR ("[pcl::symmatch::SymmetryEstimation] no input cloud\n");
     return false;
   }
-  Eigen::Vector4f centroid;
-  if (pcl::compute3DCentroid (*cloud_, centroid) == 0) {
+  const auto reflected = std::make_shared<PointCloud> ();
+  if (!reflectThroughCentroid (*cloud_, axis_, *reflected)) {
     PCL_ERROR ("[pcl::symmatch::SymmetryEstimation] the cloud has no finite point\n");
     return false;
   }
-  const auto reflected = std::make_shared<PointCloud> (*cloud_);
-  for (auto& point : reflected->points)
-    point.data[axis_] = 2.0f * centroid[axis_] - point.data[axis_];
   matcher_.setInputSource (cloud_);
   matcher_.setInputTarget (reflected);
   if (!matcher_.compute (correspondences))

@@ -1,10 +1,5 @@
-#pragma once
-// The methods the evaluation compares, each as a per-point descriptor matched by nearest
-// neighbour: the learned embedding, PCL's FPFH and SHOT, and centred coordinates (the
-// trivial baseline: the nearest point in 3D once both shapes are centred).
-
 #include <pcl/symmatch/embedding_estimation.h>
-#include <pcl/symmatch/embedding_model.h>
+#include <pcl/symmatch/evaluation/descriptor_methods.h>
 #include <pcl/symmatch/point_types.h>
 
 #include <pcl/common/centroid.h>
@@ -13,56 +8,21 @@
 #include <pcl/features/shot_omp.h>
 #include <pcl/search/kdtree.h>
 
-#include <Eigen/Core>
-
-#include <cmath>
-#include <string>
-#include <vector>
+#include <type_traits>
+#include <utility>
 
 namespace pcl {
 namespace symmatch {
-namespace program {
 
-enum class DescriptorMethod
-{
-  LEARNED,
-  FPFH,
-  SHOT,
-  TRIVIAL
-};
+namespace {
 
-/** \brief What the descriptors need: the model, and the radii as fractions of a length
- * unit given per shape (the evaluation uses sqrt (surface area), which an isometry keeps).
- */
-struct DescriptorOptions
-{
-  EmbeddingModel::ConstPtr model;
-  double normal_radius = 0.03;
-  double fpfh_radius = 0.2;
-  double shot_radius = 0.15;
-  int threads = 0;
-};
-
-inline bool
-parseDescriptorMethod (const std::string& name, DescriptorMethod& method)
-{
-  static const std::pair<const char*, DescriptorMethod> names[] = {{"learned", DescriptorMethod::LEARNED},
-                                                                   {"fpfh", DescriptorMethod::FPFH},
-                                                                   {"shot", DescriptorMethod::SHOT},
-                                                                   {"trivial", DescriptorMethod::TRIVIAL}};
-  for (const auto& entry : names)
-    if (name == entry.first) {
-      method = entry.second;
-      return true;
-    }
-  return false;
-}
-
-namespace detail {
+const std::pair<const char*, DescriptorMethod> method_names[] = {{"learned", DescriptorMethod::LEARNED},
+                                                                 {"fpfh", DescriptorMethod::FPFH},
+                                                                 {"shot", DescriptorMethod::SHOT},
+                                                                 {"trivial", DescriptorMethod::TRIVIAL}};
 
 /** \brief One descriptor per row, from the array values () returns; a point PCL could not
- * describe (too few neighbours in the radius: NaN) gets zeros, so it still gets a match,
- * as a user's pipeline would give it.
+ * describe (NaN) gets zeros.
  */
 template <int Size, typename Descriptor, typename Values>
 Eigen::MatrixXf
@@ -95,10 +55,29 @@ estimate (Estimation&& estimation, const pcl::PointCloud<pcl::PointXYZ>::ConstPt
   return toRows<Size> (descriptors, values);
 }
 
-}  // namespace detail
+}  // namespace
 
-/** \brief The descriptors of cloud, one row per point. */
-inline bool
+bool
+parseDescriptorMethod (const std::string& name, DescriptorMethod& method)
+{
+  for (const auto& entry : method_names)
+    if (name == entry.first) {
+      method = entry.second;
+      return true;
+    }
+  return false;
+}
+
+std::string
+descriptorMethodName (DescriptorMethod method)
+{
+  for (const auto& entry : method_names)
+    if (method == entry.second)
+      return entry.first;
+  return "";
+}
+
+bool
 describePoints (DescriptorMethod method, const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, double unit,
                 const DescriptorOptions& options, Eigen::MatrixXf& rows, std::string& error)
 {
@@ -121,7 +100,7 @@ describePoints (DescriptorMethod method, const pcl::PointCloud<pcl::PointXYZ>::C
       error = "the embedding failed";
       return false;
     }
-    rows = detail::toRows<20> (descriptors, [] (const pcl::SymmatchSignature20& d) { return d.descriptor; });
+    rows = toRows<20> (descriptors, [] (const pcl::SymmatchSignature20& d) { return d.descriptor; });
     return true;
   }
   const auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ();
@@ -140,13 +119,13 @@ describePoints (DescriptorMethod method, const pcl::PointCloud<pcl::PointXYZ>::C
       n.getNormalVector3fMap () *= -1.0f;
   }
   if (method == DescriptorMethod::FPFH)
-    rows = detail::estimate<33> (
+    rows = estimate<33> (
         pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> (unsigned (options.threads)), cloud,
         normals, tree, options.fpfh_radius * unit, [] (const pcl::FPFHSignature33& d) { return d.histogram; });
   else
-    rows = detail::estimate<352> (
-        pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> (unsigned (options.threads)), cloud, normals,
-        tree, options.shot_radius * unit, [] (const pcl::SHOT352& d) { return d.descriptor; });
+    rows = estimate<352> (pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> (unsigned (options.threads)),
+                          cloud, normals, tree, options.shot_radius * unit,
+                          [] (const pcl::SHOT352& d) { return d.descriptor; });
   if (Eigen::Index (cloud->size ()) != rows.rows ()) {
     error = "the descriptor estimation failed";
     return false;
@@ -154,6 +133,5 @@ describePoints (DescriptorMethod method, const pcl::PointCloud<pcl::PointXYZ>::C
   return true;
 }
 
-}  // namespace program
 }  // namespace symmatch
 }  // namespace pcl

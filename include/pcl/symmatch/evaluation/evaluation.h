@@ -1,0 +1,196 @@
+#pragma once
+// The benchmark evaluation (doc/evaluation.md): the pairs of a split, the errors of every
+// method's map on each, and what is reported of them (the table, per-pair CSV, accuracy
+// curves).
+
+#include <pcl/symmatch/data/dataset.h>
+#include <pcl/symmatch/eigen_abi.h>
+#include <pcl/symmatch/evaluation/descriptor_methods.h>
+#include <pcl/symmatch/evaluation/geodesic_error.h>
+#include <pcl/symmatch/matching/zoomout.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pcl {
+namespace symmatch {
+
+/** \brief What a pair's map is measured against: the shape correspondence between two
+ * shapes, or a shape's left/right symmetry (a map from the shape to its mirror image).
+ */
+enum class EvaluationTask
+{
+  MATCH,
+  SYMMETRY
+};
+
+/** \brief "match" or "symmetry". */
+std::string
+evaluationTaskName (EvaluationTask task);
+
+/** \brief One evaluated map: source and target as positions in EvaluationPlan::shapes (both
+ * the same shape for symmetry).
+ */
+struct EvaluationPair
+{
+  std::size_t source = 0;
+  std::size_t target = 0;
+};
+
+/** \brief The shapes and pairs an evaluation measures. */
+struct EvaluationPlan
+{
+  /** \brief Positions in DatasetDescription::shapes, in the order the pairs first use them. */
+  std::vector<std::size_t> shapes;
+  /** \brief The pairs, in the order of the dataset's list (testPairs, or the shapes). */
+  std::vector<EvaluationPair> pairs;
+};
+
+/** \brief count of items, evenly spread over them: items[k * size / count] for k < count;
+ * all of them when count is 0 or not less than their number.
+ */
+std::vector<std::pair<std::size_t, std::size_t>>
+spreadPairs (const std::vector<std::pair<std::size_t, std::size_t>>& pairs, std::size_t count);
+
+/** \brief Plans the evaluation of a split (the test shapes, or the training shapes when
+ * train_split is set): for MATCH its ordered pairs of shapes (testPairs), for SYMMETRY each
+ * shape paired with itself, cut to pair_limit pairs (spreadPairs, 0: all). Returns false
+ * with a one-line reason for SYMMETRY on a dataset without symmetry ground truth, or when
+ * there is no pair; plan is then unchanged.
+ */
+bool
+planEvaluation (const DatasetDescription& dataset, EvaluationTask task, bool train_split, std::size_t pair_limit,
+                EvaluationPlan& plan, std::string& error);
+
+/** \brief How an evaluation runs: the methods, their options, the refinement, the noise. */
+struct EvaluationOptions
+{
+  EvaluationTask task = EvaluationTask::MATCH;
+  /** \brief The methods, each giving a variant (and a "+zo" variant with zoomout). */
+  std::vector<DescriptorMethod> methods;
+  /** \brief The descriptors' options; their radii are fractions of sqrt (surface area). */
+  DescriptorOptions descriptors;
+  /** \brief Also refine every method's map with ZoomOut. */
+  bool zoomout = false;
+  /** \brief The schedule of ZoomOut; its threads are the threads of each pair's refinement. */
+  ZoomOutOptions zoomout_options;
+  /** \brief ZoomOut on the mesh Laplacian (true) or on the cloud Laplacian of the input. */
+  bool mesh_basis = true;
+  /** \brief The inputs are the clouds with the FAUST-N noise (faustNoiseSigma, noiseSeed of
+   * noise_seed and the shape's position); errors are still measured on the clean meshes.
+   * Noisy inputs are refined on their cloud Laplacian whatever mesh_basis says.
+   */
+  bool noisy = false;
+  std::uint64_t noise_seed = 0;
+  /** \brief Keep each target's geodesic distances in this folder (empty: no cache). */
+  std::string cache_folder;
+  /** \brief Threads the pairs run on (0: all cores). */
+  int threads = 0;
+};
+
+/** \brief A method, raw or refined by ZoomOut, and what it measured. */
+struct EvaluationVariant
+{
+  /** \brief The method's name, with "+zo" when refined. */
+  std::string name;
+  /** \brief Position in EvaluationOptions::methods. */
+  std::size_t method = 0;
+  bool zoomout = false;
+  /** \brief Per pair (in the order of the plan): the mean and median error of its points. */
+  std::vector<double> pair_means;
+  std::vector<double> pair_medians;
+  /** \brief The mean over the pairs of pair_means. */
+  double mean = 0.0;
+  /** \brief The median error over the points of all pairs. */
+  double median = 0.0;
+  /** \brief accuracyCurve of the errors of all pairs' points. */
+  std::vector<double> curve;
+  /** \brief Seconds of matching (and refining), summed over the pairs. */
+  double match_seconds = 0.0;
+  /** \brief What a user waits for one pair: both shapes described (and their bases), then
+   * matched (and refined).
+   */
+  double seconds_per_pair = 0.0;
+};
+
+/** \brief What an evaluation measured. */
+struct EvaluationResult
+{
+  EvaluationTask task = EvaluationTask::MATCH;
+  /** \brief The names of the plan's shapes. */
+  std::vector<std::string> shape_names;
+  /** \brief The plan's pairs. */
+  std::vector<EvaluationPair> pairs;
+  /** \brief Every method, and after each its "+zo" variant when refined. */
+  std::vector<EvaluationVariant> variants;
+  /** \brief Seconds of each method's descriptors, summed over the shapes. */
+  std::vector<double> describe_seconds;
+  /** \brief Seconds of the Laplacian bases, summed over the shapes. */
+  double basis_seconds = 0.0;
+  /** \brief Seconds of the geodesic distances (or of reading them), summed over the targets. */
+  double geodesic_seconds = 0.0;
+  /** \brief The targets, and how many of them had their distances read from the cache. */
+  std::size_t targets = 0;
+  std::size_t geodesics_loaded = 0;
+};
+
+/** \brief Progress of a stage ("shape descriptors", "mesh Laplacian bases", "pair maps", ...):
+ * called with done = 0 when it starts, then as items finish. The calls never overlap, but
+ * they may come from the threads that run the pairs.
+ */
+using EvaluationProgress = std::function<void (const std::string& stage, std::size_t done, std::size_t total)>;
+
+/** \brief Errors of map (from the rows of source to the rows of target) at the ground-truth
+ * rows: errors[i] measures map[source_rows[i]] against truth_rows[i] with measure (the
+ * target's). Returns false with a one-line reason when a row is out of range.
+ */
+bool
+pairErrors (const GeodesicError& measure, const std::vector<int>& map, const std::vector<int>& source_rows,
+            const std::vector<int>& truth_rows, std::vector<float>& errors, std::string& error);
+
+/** \brief The mean of errors, accumulated in double. */
+double
+meanError (const std::vector<float>& errors);
+
+/** \brief The median of errors (the upper one of an even count); 0 for none. */
+double
+medianError (std::vector<float> errors);
+
+/** \brief The thresholds of the accuracy curves: t = 0, 0.0025, ..., 0.25 (101 of them). */
+std::vector<double>
+accuracyThresholds ();
+
+/** \brief The fraction of errors at most t, for each t of accuracyThresholds (). */
+std::vector<double>
+accuracyCurve (std::vector<float> errors);
+
+/** \brief Evaluates every method of options on the pairs of plan: loads the shapes (adding
+ * noise when asked), describes them (and their mirror images, for symmetry), computes their
+ * bases when refining, then target by target computes the geodesic distances (so that one
+ * shape's are in memory at a time) and measures every pair's maps into it, in parallel.
+ * Returns false with a one-line reason naming the shape or pair at the first failure.
+ */
+bool
+evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, const EvaluationOptions& options,
+                 EvaluationResult& result, std::string& error, const EvaluationProgress& progress = nullptr);
+
+/** \brief The result table in Markdown, one row per variant, label naming the dataset: mean
+ * error x100 and x1000 (the paper's unit), median x100, seconds per pair.
+ */
+std::string
+evaluationTable (const EvaluationResult& result, const std::string& label);
+
+/** \brief Every pair's mean and median error as CSV, label naming the dataset. */
+std::string
+evaluationCsv (const EvaluationResult& result, const std::string& label);
+
+/** \brief The accuracy curves as CSV: a threshold and each variant's fraction per line. */
+std::string
+accuracyCurvesCsv (const EvaluationResult& result);
+
+}  // namespace symmatch
+}  // namespace pcl

@@ -1,0 +1,431 @@
+#include <pcl/symmatch/evaluation/evaluation.h>
+#include <pcl/symmatch/geometry/laplace_beltrami.h>
+#include <pcl/symmatch/geometry/reflection.h>
+#include <pcl/symmatch/matching/nearest_rows.h>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <numeric>
+
+namespace pcl {
+namespace symmatch {
+
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Clock = std::chrono::steady_clock;
+
+// The accuracy curve: the fraction of points with error at most t, t = 0, 0.0025, ..., 0.25.
+constexpr int curve_steps = 100;
+constexpr double curve_end = 0.25;
+
+/** \brief One shape as the methods see it (input, possibly noisy) and as the measure sees it
+ * (the clean mesh and its ground-truth rows).
+ */
+struct Shape
+{
+  DatasetShape mesh;
+  Cloud::Ptr input;
+  double unit = 1.0;  // sqrt (surface area) of the clean mesh
+  LaplacianBasis basis;
+};
+
+double
+secondsSince (Clock::time_point start)
+{
+  return std::chrono::duration<double> (Clock::now () - start).count ();
+}
+
+/** \brief Loads the plan's shapes and makes their inputs. */
+bool
+loadShapes (const DatasetDescription& dataset, const EvaluationPlan& plan, const EvaluationOptions& options,
+            std::vector<Shape>& shapes, std::string& error)
+{
+  shapes.resize (plan.shapes.size ());
+  for (std::size_t i = 0; i < shapes.size (); ++i) {
+    Shape& shape = shapes[i];
+    if (!loadDatasetShape (dataset, plan.shapes[i], shape.mesh, error))
+      return false;
+    if (options.task == EvaluationTask::SYMMETRY && shape.mesh.symmetry_rows.size () != shape.mesh.rows.size ()) {
+      error = "shape " + shape.mesh.name + " has no symmetry rows";
+      return false;
+    }
+    shape.input = std::make_shared<Cloud> (shape.mesh.vertices);
+    if (options.noisy)
+      addGaussianNoise (*shape.input, faustNoiseSigma (*shape.input), noiseSeed (options.noise_seed, plan.shapes[i]));
+    shape.unit = std::sqrt (surfaceArea (shape.mesh.vertices, shape.mesh.triangles));
+  }
+  return true;
+}
+
+/** \brief The descriptors of a shape's input, or of its mirror image. */
+bool
+describeShape (DescriptorMethod method, const Shape& shape, bool mirror, const DescriptorOptions& options,
+               Eigen::MatrixXf& rows, std::string& error)
+{
+  if (!mirror)
+    return describePoints (method, shape.input, shape.unit, options, rows, error);
+  const auto reflected = std::make_shared<Cloud> ();
+  if (!reflectThroughCentroid (*shape.input, 0, *reflected)) {
+    error = "the cloud has no finite point";
+    return false;
+  }
+  return describePoints (method, reflected, shape.unit, options, rows, error);
+}
+
+/** \brief printf's text of format and its arguments. */
+std::string
+formatted (const char* format, ...)
+{
+  std::va_list arguments, again;
+  va_start (arguments, format);
+  va_copy (again, arguments);
+  const int size = std::vsnprintf (nullptr, 0, format, arguments);
+  va_end (arguments);
+  std::string text (std::size_t (std::max (size, 0)) + 1, '\0');
+  std::vsnprintf (&text[0], text.size (), format, again);
+  va_end (again);
+  text.pop_back ();
+  return text;
+}
+
+}  // namespace
+
+std::string
+evaluationTaskName (EvaluationTask task)
+{
+  return task == EvaluationTask::SYMMETRY ? "symmetry" : "match";
+}
+
+std::vector<std::pair<std::size_t, std::size_t>>
+spreadPairs (const std::vector<std::pair<std::size_t, std::size_t>>& pairs, std::size_t count)
+{
+  if (count == 0 || pairs.size () <= count)
+    return pairs;
+  std::vector<std::pair<std::size_t, std::size_t>> spread;
+  for (std::size_t k = 0; k < count; ++k)
+    spread.push_back (pairs[k * pairs.size () / count]);
+  return spread;
+}
+
+bool
+planEvaluation (const DatasetDescription& dataset, EvaluationTask task, bool train_split, std::size_t pair_limit,
+                EvaluationPlan& plan, std::string& error)
+{
+  const bool symmetry = task == EvaluationTask::SYMMETRY;
+  if (symmetry && !dataset.has_symmetry) {
+    error = dataset.name + " has no symmetry ground truth (.sym.vts files)";
+    return false;
+  }
+  // The pairs of a split are the test pairs of a description whose test shapes are that split.
+  DatasetDescription evaluated = dataset;
+  if (train_split)
+    evaluated.test = dataset.train;
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  if (symmetry)
+    for (std::size_t s : evaluated.test)
+      pairs.emplace_back (s, s);
+  else
+    pairs = testPairs (evaluated);
+  pairs = spreadPairs (pairs, pair_limit);
+  if (pairs.empty ()) {
+    error = dataset.name + " has no " + (train_split ? "train" : "test") + " " + (symmetry ? "shapes" : "pairs");
+    return false;
+  }
+  EvaluationPlan out;
+  for (const auto& pair : pairs)
+    for (std::size_t id : {pair.first, pair.second})
+      if (std::find (out.shapes.begin (), out.shapes.end (), id) == out.shapes.end ())
+        out.shapes.push_back (id);
+  const auto position = [&] (std::size_t id) {
+    return std::size_t (std::find (out.shapes.begin (), out.shapes.end (), id) - out.shapes.begin ());
+  };
+  for (const auto& pair : pairs)
+    out.pairs.push_back ({position (pair.first), position (pair.second)});
+  plan = std::move (out);
+  return true;
+}
+
+bool
+pairErrors (const GeodesicError& measure, const std::vector<int>& map, const std::vector<int>& source_rows,
+            const std::vector<int>& truth_rows, std::vector<float>& errors, std::string& error)
+{
+  std::vector<int> predicted (source_rows.size ());
+  for (std::size_t i = 0; i < source_rows.size (); ++i) {
+    if (source_rows[i] < 0 || std::size_t (source_rows[i]) >= map.size ()) {
+      error = "source row " + std::to_string (i) + " names no point of the map (" + std::to_string (map.size ()) +
+              " points)";
+      return false;
+    }
+    predicted[i] = map[source_rows[i]];
+  }
+  return measure.evaluate (predicted, truth_rows, errors, error);
+}
+
+double
+meanError (const std::vector<float>& errors)
+{
+  return std::accumulate (errors.begin (), errors.end (), 0.0) / double (errors.size ());
+}
+
+double
+medianError (std::vector<float> errors)
+{
+  if (errors.empty ())
+    return 0.0;
+  const auto middle = errors.begin () + errors.size () / 2;
+  std::nth_element (errors.begin (), middle, errors.end ());
+  return *middle;
+}
+
+std::vector<double>
+accuracyThresholds ()
+{
+  std::vector<double> thresholds (curve_steps + 1);
+  for (int k = 0; k <= curve_steps; ++k)
+    thresholds[k] = curve_end * k / curve_steps;
+  return thresholds;
+}
+
+std::vector<double>
+accuracyCurve (std::vector<float> errors)
+{
+  std::sort (errors.begin (), errors.end ());
+  std::vector<double> fraction (curve_steps + 1);
+  for (int k = 0; k <= curve_steps; ++k) {
+    const float threshold = float (curve_end * k / curve_steps);
+    fraction[k] = double (std::upper_bound (errors.begin (), errors.end (), threshold) - errors.begin ()) /
+                  double (errors.size ());
+  }
+  return fraction;
+}
+
+bool
+evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, const EvaluationOptions& options,
+                 EvaluationResult& result, std::string& error, const EvaluationProgress& progress)
+{
+  const auto report = [&] (const std::string& stage, std::size_t done, std::size_t total) {
+    if (progress)
+      progress (stage, done, total);
+  };
+  if (plan.pairs.empty () || options.methods.empty ()) {
+    error = plan.pairs.empty () ? "no pairs to evaluate" : "no methods to evaluate";
+    return false;
+  }
+  for (const EvaluationPair& pair : plan.pairs)
+    if (pair.source >= plan.shapes.size () || pair.target >= plan.shapes.size ()) {
+      error = "a pair names no shape of the plan";
+      return false;
+    }
+  const bool symmetry = options.task == EvaluationTask::SYMMETRY;
+  const std::vector<EvaluationPair>& jobs = plan.pairs;
+  const std::vector<DescriptorMethod>& methods = options.methods;
+  std::vector<Shape> shapes;
+  if (!loadShapes (dataset, plan, options, shapes, error))
+    return false;
+  EvaluationResult out;
+  out.task = options.task;
+  out.pairs = jobs;
+  for (const Shape& shape : shapes)
+    out.shape_names.push_back (shape.mesh.name);
+
+  // What every method needs of each shape: descriptors (and a basis). descriptors[m][s]:
+  // method m on shape s; for symmetry, mirror_descriptors on its mirror.
+  std::vector<std::vector<Eigen::MatrixXf>> descriptors (methods.size ()), mirror_descriptors (methods.size ());
+  out.describe_seconds.assign (methods.size (), 0.0);
+  report ("shape descriptors", 0, methods.size () * shapes.size ());
+  for (std::size_t m = 0; m < methods.size (); ++m) {
+    descriptors[m].resize (shapes.size ());
+    mirror_descriptors[m].resize (symmetry ? shapes.size () : 0);
+    for (std::size_t s = 0; s < shapes.size (); ++s) {
+      const Clock::time_point start = Clock::now ();
+      if (!describeShape (methods[m], shapes[s], false, options.descriptors, descriptors[m][s], error) ||
+          (symmetry &&
+           !describeShape (methods[m], shapes[s], true, options.descriptors, mirror_descriptors[m][s], error))) {
+        error = descriptorMethodName (methods[m]) + ", shape " + shapes[s].mesh.name + ": " + error;
+        return false;
+      }
+      out.describe_seconds[m] += secondsSince (start);
+      report ("shape descriptors", m * shapes.size () + s + 1, methods.size () * shapes.size ());
+    }
+  }
+  if (options.zoomout) {
+    const bool mesh_basis = options.mesh_basis && !options.noisy;
+    const std::string stage = std::string (mesh_basis ? "mesh" : "cloud") + " Laplacian bases";
+    report (stage, 0, shapes.size ());
+    for (std::size_t s = 0; s < shapes.size (); ++s) {
+      const Clock::time_point start = Clock::now ();
+      if (!computeShapeBasis (*shapes[s].input, mesh_basis ? shapes[s].mesh.triangles : std::vector<Eigen::Vector3i> (),
+                              options.zoomout_options.k_end, shapes[s].basis, error)) {
+        error = "shape " + shapes[s].mesh.name + ": " + error;
+        return false;
+      }
+      out.basis_seconds += secondsSince (start);
+      report (stage, s + 1, shapes.size ());
+    }
+  }
+
+  std::vector<EvaluationVariant>& variants = out.variants;
+  for (std::size_t m = 0; m < methods.size (); ++m)
+    for (bool zoomout : {false, true})
+      if (!zoomout || options.zoomout) {
+        EvaluationVariant variant;
+        variant.name = descriptorMethodName (methods[m]) + (zoomout ? "+zo" : "");
+        variant.method = m;
+        variant.zoomout = zoomout;
+        variant.pair_means.assign (jobs.size (), 0.0);
+        variant.pair_medians.assign (jobs.size (), 0.0);
+        variants.push_back (std::move (variant));
+      }
+
+  // Target by target, so that one shape's distances are in memory at a time.
+  std::vector<std::vector<float>> job_errors (jobs.size () * variants.size ());
+  const std::string stage = symmetry ? "shape maps" : "pair maps";
+  const std::size_t tasks_total = jobs.size () * methods.size ();
+  report (stage, 0, tasks_total);
+  std::size_t done = 0;
+  for (std::size_t t = 0; t < shapes.size (); ++t) {
+    std::vector<std::size_t> into;
+    for (std::size_t j = 0; j < jobs.size (); ++j)
+      if (jobs[j].target == t)
+        into.push_back (j);
+    if (into.empty ())
+      continue;
+    const DatasetShape& target = shapes[t].mesh;
+    const std::vector<int>& truth_rows = symmetry ? target.symmetry_rows : target.rows;
+    const Clock::time_point start = Clock::now ();
+    GeodesicError measure;
+    const std::string cache_path =
+        options.cache_folder.empty ()
+            ? ""
+            : (std::filesystem::path (options.cache_folder) /
+               (dataset.name + "_" + target.name + (symmetry ? "_symmetry" : "") + ".geodesics"))
+                  .string ();
+    if (!measure.computeCached (target.vertices, target.triangles, truth_rows, cache_path, error)) {
+      error = "shape " + target.name + ": " + error;
+      return false;
+    }
+    out.geodesic_seconds += secondsSince (start);
+    out.geodesics_loaded += measure.wasLoaded ();
+    ++out.targets;
+
+    const int tasks = int (into.size () * methods.size ());
+    std::string failure;
+    const int threads = options.threads;
+#pragma omp parallel for schedule(dynamic) num_threads(threads > 0 ? threads : omp_get_max_threads())
+    for (int task_index = 0; task_index < tasks; ++task_index) {
+      const std::size_t j = into[std::size_t (task_index) / methods.size ()];
+      const std::size_t m = std::size_t (task_index) % methods.size ();
+      const Shape& source = shapes[jobs[j].source];
+      std::string job_error;
+      const Clock::time_point job_start = Clock::now ();
+      std::vector<int> map;
+      nearestRows (descriptors[m][jobs[j].source], symmetry ? mirror_descriptors[m][t] : descriptors[m][t], map);
+      for (std::size_t v = 0; v < variants.size (); ++v) {
+        if (variants[v].method != m)
+          continue;
+        std::vector<float>& errors = job_errors[j * variants.size () + v];
+        // The refined variant follows the raw one: it refines the map the raw one measured.
+        const bool refined =
+            !variants[v].zoomout || zoomOut (source.basis, shapes[t].basis, options.zoomout_options, map, job_error);
+        const double job_seconds = secondsSince (job_start);
+        if (!refined || !pairErrors (measure, map, source.mesh.rows, truth_rows, errors, job_error)) {
+#pragma omp critical
+          if (failure.empty ())
+            failure = source.mesh.name + " -> " + target.name + ": " + job_error;
+          continue;
+        }
+#pragma omp critical
+        {
+          variants[v].match_seconds += job_seconds;
+          variants[v].pair_means[j] = meanError (errors);
+          variants[v].pair_medians[j] = medianError (errors);
+        }
+      }
+#pragma omp critical
+      report (stage, ++done, tasks_total);
+    }
+    if (!failure.empty ()) {
+      error = failure;
+      return false;
+    }
+  }
+
+  // What a user waits for one pair: both shapes described (and their bases), then matched
+  // (and refined); descriptors and bases use all threads, matching one.
+  const double shapes_per_job = symmetry ? 1.0 : 2.0;
+  for (std::size_t v = 0; v < variants.size (); ++v) {
+    EvaluationVariant& variant = variants[v];
+    std::vector<float> errors;
+    for (std::size_t j = 0; j < jobs.size (); ++j) {
+      std::vector<float>& pair_errors = job_errors[j * variants.size () + v];
+      errors.insert (errors.end (), pair_errors.begin (), pair_errors.end ());
+      std::vector<float> ().swap (pair_errors);
+    }
+    variant.mean =
+        std::accumulate (variant.pair_means.begin (), variant.pair_means.end (), 0.0) / double (jobs.size ());
+    variant.median = medianError (errors);
+    variant.curve = accuracyCurve (std::move (errors));
+    const double per_shape = out.describe_seconds[variant.method] / double (shapes.size ()) * (symmetry ? 2.0 : 1.0);
+    variant.seconds_per_pair = shapes_per_job * per_shape + variant.match_seconds / double (jobs.size ()) +
+                               (variant.zoomout ? shapes_per_job * out.basis_seconds / double (shapes.size ()) : 0.0);
+  }
+  result = std::move (out);
+  return true;
+}
+
+std::string
+evaluationTable (const EvaluationResult& result, const std::string& label)
+{
+  const bool symmetry = result.task == EvaluationTask::SYMMETRY;
+  const std::string task = evaluationTaskName (result.task);
+  std::string table = std::string ("\n| dataset | task | method | ") + (symmetry ? "shapes" : "pairs") +
+                      " | mean x100 | paper unit (x1000) | median x100 | s per " + (symmetry ? "shape" : "pair") +
+                      " |\n|---|---|---|---|---|---|---|---|\n";
+  for (const EvaluationVariant& variant : result.variants) {
+    table += formatted ("| %s | %s | %s | %zu | %.2f | %.1f | %.2f | %.2f |\n", label.c_str (), task.c_str (),
+                        variant.name.c_str (), result.pairs.size (), 100.0 * variant.mean, 1000.0 * variant.mean,
+                        100.0 * variant.median, variant.seconds_per_pair);
+  }
+  return table;
+}
+
+std::string
+evaluationCsv (const EvaluationResult& result, const std::string& label)
+{
+  const std::string task = evaluationTaskName (result.task);
+  std::string csv = "dataset,task,method,source,target,mean_error,median_error\n";
+  for (const EvaluationVariant& variant : result.variants)
+    for (std::size_t j = 0; j < result.pairs.size (); ++j)
+      csv += label + "," + task + "," + variant.name + "," + result.shape_names[result.pairs[j].source] + "," +
+             result.shape_names[result.pairs[j].target] + "," + std::to_string (variant.pair_means[j]) + "," +
+             std::to_string (variant.pair_medians[j]) + "\n";
+  return csv;
+}
+
+std::string
+accuracyCurvesCsv (const EvaluationResult& result)
+{
+  std::string curve = "threshold";
+  for (const EvaluationVariant& variant : result.variants)
+    curve += "," + variant.name;
+  curve += "\n";
+  const std::vector<double> thresholds = accuracyThresholds ();
+  for (std::size_t k = 0; k < thresholds.size (); ++k) {
+    curve += std::to_string (thresholds[k]);
+    for (const EvaluationVariant& variant : result.variants)
+      curve += "," + std::to_string (variant.curve[k]);
+    curve += "\n";
+  }
+  return curve;
+}
+
+}  // namespace symmatch
+}  // namespace pcl
