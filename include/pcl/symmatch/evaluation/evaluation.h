@@ -152,7 +152,7 @@ bool
 pairErrors (const GeodesicError& measure, const std::vector<int>& map, const std::vector<int>& source_rows,
             const std::vector<int>& truth_rows, std::vector<float>& errors, std::string& error);
 
-/** \brief The mean of errors, accumulated in double. */
+/** \brief The mean of errors, accumulated in double; NaN for none. */
 double
 meanError (const std::vector<float>& errors);
 
@@ -164,7 +164,7 @@ medianError (std::vector<float> errors);
 std::vector<double>
 accuracyThresholds ();
 
-/** \brief The fraction of errors at most t, for each t of accuracyThresholds (). */
+/** \brief The fraction of errors at most t, for each t of accuracyThresholds (); NaN for no errors. */
 std::vector<double>
 accuracyCurve (std::vector<float> errors);
 
