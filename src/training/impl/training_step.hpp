@@ -69,39 +69,72 @@ TrainingStep<Scalar>::checkBatch (const std::vector<TrainingPair<Scalar>>& batch
 }
 
 template <typename Scalar>
-bool
-TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>& batch, LossValues& values)
+MatrixT<Scalar>
+TrainingStep<Scalar>::flip (const MatrixT<Scalar>& points) const
 {
-  if (!checkBatch (batch))
-    return false;
-  using Matrix = MatrixT<Scalar>;
-  using RowMatrix = RowMatrixT<Scalar>;
-  const int per_pair = cloudsPerPair ();
-  const bool flipped = per_pair == 4;
-  const int axis = options_.flip_axis;
-  const auto flip = [axis] (const Matrix& p) {
-    Matrix f = p;
-    f.col (axis) = -f.col (axis);
-    return f;
-  };
+  MatrixT<Scalar> f = points;
+  f.col (options_.flip_axis) = -f.col (options_.flip_axis);
+  return f;
+}
 
-  std::vector<int> offsets{0};
+template <typename Scalar>
+bool
+TrainingStep<Scalar>::forwardBatch (const std::vector<TrainingPair<Scalar>>& batch, std::vector<int>& offsets)
+{
+  const int per_pair = cloudsPerPair ();
+  offsets.assign (1, 0);
   for (const auto& pair : batch)
     for (int c = 0; c < per_pair; ++c)
       offsets.push_back (offsets.back () + int (c < per_pair / 2 ? pair.x.rows () : pair.y.rows ()));
-  Matrix& points = points_;
-  points.resize (offsets.back (), 3);
+  points_.resize (offsets.back (), 3);
   for (std::size_t p = 0; p < batch.size (); ++p) {
     const int* o = &offsets[p * per_pair];
-    points.middleRows (o[0], batch[p].x.rows ()) = batch[p].x;
-    points.middleRows (o[per_pair / 2], batch[p].y.rows ()) = batch[p].y;
-    if (flipped) {
-      points.middleRows (o[1], batch[p].x.rows ()) = flip (batch[p].x);
-      points.middleRows (o[3], batch[p].y.rows ()) = flip (batch[p].y);
+    points_.middleRows (o[0], batch[p].x.rows ()) = batch[p].x;
+    points_.middleRows (o[per_pair / 2], batch[p].y.rows ()) = batch[p].y;
+    if (per_pair == 4) {
+      points_.middleRows (o[1], batch[p].x.rows ()) = flip (batch[p].x);
+      points_.middleRows (o[3], batch[p].y.rows ()) = flip (batch[p].y);
     }
   }
   network_.zeroGradients ();
-  if (!network_.forward (points, offsets, tape_))
+  return network_.forward (points_, offsets, tape_);
+}
+
+template <typename Scalar>
+std::vector<typename TrainingStep<Scalar>::CloudEmbedding*>
+TrainingStep<Scalar>::batchOrder (PairEmbeddings& phi) const
+{
+  if (cloudsPerPair () == 4)
+    return {&phi.x, &phi.x_flipped, &phi.y, &phi.y_flipped};
+  return {&phi.x, &phi.y};
+}
+
+template <typename Scalar>
+void
+TrainingStep<Scalar>::getPairEmbeddings (const int* offsets, PairEmbeddings& phi)
+{
+  const std::vector<CloudEmbedding*> clouds = batchOrder (phi);
+  for (std::size_t c = 0; c < clouds.size (); ++c) {
+    clouds[c]->phi = tape_.embedding.middleRows (offsets[c], offsets[c + 1] - offsets[c]);
+    clouds[c]->d_phi = MatrixT<Scalar>::Zero (clouds[c]->phi.rows (), clouds[c]->phi.cols ());
+  }
+}
+
+template <typename Scalar>
+void
+TrainingStep<Scalar>::setPairGradients (const int* offsets, PairEmbeddings& phi)
+{
+  const std::vector<CloudEmbedding*> clouds = batchOrder (phi);
+  for (std::size_t c = 0; c < clouds.size (); ++c)
+    d_embedding_.middleRows (offsets[c], offsets[c + 1] - offsets[c]) = clouds[c]->d_phi;
+}
+
+template <typename Scalar>
+bool
+TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>& batch, LossValues& values)
+{
+  std::vector<int> offsets;
+  if (!checkBatch (batch) || !forwardBatch (batch, offsets))
     return false;
   // One seed per pair of the global batch, drawn by every process alike, so that a pair's
   // sampled rows do not depend on how the batch is split over processes.
@@ -110,83 +143,19 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
   for (std::uint64_t& seed : seeds)
     seed = random_->next ();
 
-  const int threads = network_.getNumberOfThreads ();
-  const Scalar tau = Scalar (options_.tau), gamma = Scalar (options_.gamma);
   const Scalar weight = Scalar (1) / Scalar (global_pairs);  // the batch loss is the mean over pairs
-  const Matrix& embedding = tape_.embedding;
-  Matrix& d_embedding = d_embedding_;
-  d_embedding.setZero (embedding.rows (), embedding.cols ());
+  d_embedding_.setZero (tape_.embedding.rows (), tape_.embedding.cols ());
   values = LossValues ();
-  RowMatrix &s_xy = s_xy_, &ds_xy = ds_xy_, &s_aux = s_aux_, &ds_aux = ds_aux_, &s_rows = s_rows_, &ds_rows = ds_rows_;
+  PairEmbeddings phi;
   for (std::size_t p = 0; p < batch.size (); ++p) {
-    const TrainingPair<Scalar>& pair = batch[p];
-    const int* o = &offsets[p * per_pair];
-    std::vector<Matrix> phi (per_pair), d_phi (per_pair);
-    for (int c = 0; c < per_pair; ++c) {
-      phi[c] = embedding.middleRows (o[c], o[c + 1] - o[c]);
-      d_phi[c] = Matrix::Zero (phi[c].rows (), phi[c].cols ());
-    }
-    Matrix& phi_x = phi[0];
-    Matrix& phi_y = phi[per_pair / 2];
-    Matrix& d_phi_x = d_phi[0];
-    Matrix& d_phi_y = d_phi[per_pair / 2];
-
-    softMap (phi_x, phi_y, tau, s_xy, threads);
-    ds_xy.setZero (s_xy.rows (), s_xy.cols ());
-    const Scalar nn = matchLoss (s_xy, pair.y, pair.map_xy, &ds_xy, weight);
-    Scalar regularizer = 0;
-    switch (options_.objective) {
-    case Objective::NN:
-      break;
-    case Objective::SUP:
-      regularizer = commSupLoss (s_xy, pair.sym_x, pair.sym_y, &ds_xy, weight * gamma, threads);
-      break;
-    case Objective::NN_NNSYM:
-      // The self-map X -> Xf has ground truth i -> sym_x[i] (Xf keeps X's point order).
-      for (int side = 0; side < 2; ++side) {
-        const int c = 2 * side;
-        const Matrix target = flip (side == 0 ? pair.x : pair.y);
-        softMap (phi[c], phi[c + 1], tau, s_aux, threads);
-        ds_aux.setZero (s_aux.rows (), s_aux.cols ());
-        regularizer += Scalar (0.5) * matchLoss (s_aux, target, side == 0 ? pair.sym_x : pair.sym_y, &ds_aux,
-                                                 Scalar (0.5) * weight * gamma);
-        softMapBackward (phi[c], phi[c + 1], s_aux, tau, ds_aux, d_phi[c], d_phi[c + 1], threads);
-      }
-      break;
-    case Objective::UNSUP: {
-      const int n = int (phi_x.rows ());
-      std::vector<int> rows;
-      if (options_.comm_rows <= 0 || options_.comm_rows >= n) {
-        rows.resize (n);
-        for (int i = 0; i < n; ++i)
-          rows[i] = i;
-      }
-      else
-        rows = Random (seeds[first_pair_ + p]).sampleWithoutReplacement (n, options_.comm_rows);
-      Matrix phi_xf_rows (rows.size (), phi_x.cols ());
-      for (std::size_t k = 0; k < rows.size (); ++k)
-        phi_xf_rows.row (k) = phi[1].row (rows[k]);
-      softMap (phi_xf_rows, phi_x, tau, s_rows, threads);
-      softMap (phi_y, phi[3], tau, s_aux, threads);
-      ds_rows.setZero (s_rows.rows (), s_rows.cols ());
-      ds_aux.setZero (s_aux.rows (), s_aux.cols ());
-      CommUnsGrad<Scalar> grad{ds_rows, ds_xy, ds_aux};
-      regularizer = commUnsLoss (s_rows, rows, s_xy, s_aux, &grad, weight * gamma, threads);
-      Matrix d_phi_xf_rows = Matrix::Zero (phi_xf_rows.rows (), phi_xf_rows.cols ());
-      softMapBackward (phi_xf_rows, phi_x, s_rows, tau, ds_rows, d_phi_xf_rows, d_phi_x, threads);
-      for (std::size_t k = 0; k < rows.size (); ++k)
-        d_phi[1].row (rows[k]) += d_phi_xf_rows.row (k);
-      softMapBackward (phi_y, phi[3], s_aux, tau, ds_aux, d_phi_y, d_phi[3], threads);
-      break;
-    }
-    }
-    softMapBackward (phi_x, phi_y, s_xy, tau, ds_xy, d_phi_x, d_phi_y, threads);
-    for (int c = 0; c < per_pair; ++c)
-      d_embedding.middleRows (o[c], o[c + 1] - o[c]) = d_phi[c];
-    values.nn += double (weight * nn);
-    values.regularizer += double (weight * regularizer);
+    const int* o = &offsets[p * cloudsPerPair ()];
+    getPairEmbeddings (o, phi);
+    const PairLoss loss = pairLoss (batch[p], phi, weight, seeds[first_pair_ + p]);
+    setPairGradients (o, phi);
+    values.nn += double (weight * loss.nn);
+    values.regularizer += double (weight * loss.regularizer);
   }
-  network_.backward (tape_, d_embedding);
+  network_.backward (tape_, d_embedding_);
   if (reduce_) {
     std::vector<Scalar>& gradients = network_.getGradients ();
     reduce_ (gradients.data (), gradients.size ());
@@ -197,6 +166,130 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
   }
   values.total = values.nn + options_.gamma * values.regularizer;
   return true;
+}
+
+template <typename Scalar>
+typename TrainingStep<Scalar>::PairLoss
+TrainingStep<Scalar>::pairLoss (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight,
+                                std::uint64_t seed)
+{
+  switch (options_.objective) {
+  case Objective::NN:
+    return nnObjective (pair, phi, weight);
+  case Objective::NN_NNSYM:
+    return nnNnsymObjective (pair, phi, weight);
+  case Objective::SUP:
+    return supObjective (pair, phi, weight);
+  case Objective::UNSUP:
+    return unsupObjective (pair, phi, weight, seed);
+  }
+  return {Scalar (0), Scalar (0)};
+}
+
+template <typename Scalar>
+typename TrainingStep<Scalar>::PairLoss
+TrainingStep<Scalar>::nnObjective (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight)
+{
+  const Scalar nn = pairMatchLoss (pair, phi, weight);
+  pairMatchBackward (phi);
+  return {nn, Scalar (0)};
+}
+
+template <typename Scalar>
+typename TrainingStep<Scalar>::PairLoss
+TrainingStep<Scalar>::nnNnsymObjective (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight)
+{
+  const Scalar nn = pairMatchLoss (pair, phi, weight);
+  // The regularizer is (L_NN(X -> Xf) + L_NN(Y -> Yf)) / 2.
+  const Scalar half_weight = Scalar (0.5) * weight * Scalar (options_.gamma);
+  Scalar regularizer = 0;
+  regularizer += Scalar (0.5) * flipMatchLoss (pair.x, pair.sym_x, phi.x, phi.x_flipped, half_weight);
+  regularizer += Scalar (0.5) * flipMatchLoss (pair.y, pair.sym_y, phi.y, phi.y_flipped, half_weight);
+  pairMatchBackward (phi);
+  return {nn, regularizer};
+}
+
+template <typename Scalar>
+typename TrainingStep<Scalar>::PairLoss
+TrainingStep<Scalar>::supObjective (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight)
+{
+  const Scalar nn = pairMatchLoss (pair, phi, weight);
+  const Scalar comm = commSupLoss (s_xy_, pair.sym_x, pair.sym_y, &ds_xy_, weight * Scalar (options_.gamma),
+                                   network_.getNumberOfThreads ());
+  pairMatchBackward (phi);
+  return {nn, comm};
+}
+
+template <typename Scalar>
+typename TrainingStep<Scalar>::PairLoss
+TrainingStep<Scalar>::unsupObjective (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight,
+                                      std::uint64_t seed)
+{
+  using Matrix = MatrixT<Scalar>;
+  const int threads = network_.getNumberOfThreads ();
+  const Scalar tau = Scalar (options_.tau);
+  const Scalar nn = pairMatchLoss (pair, phi, weight);
+  // A = S_XfX S_XY - S_XY S_YYf on the sampled rows R of X: S_XfX holds the rows R of Xf.
+  const std::vector<int> rows = commRows (int (phi.x.phi.rows ()), seed);
+  Matrix phi_xf_rows (rows.size (), phi.x.phi.cols ());
+  for (std::size_t k = 0; k < rows.size (); ++k)
+    phi_xf_rows.row (k) = phi.x_flipped.phi.row (rows[k]);
+  softMap (phi_xf_rows, phi.x.phi, tau, s_rows_, threads);
+  softMap (phi.y.phi, phi.y_flipped.phi, tau, s_aux_, threads);
+  ds_rows_.setZero (s_rows_.rows (), s_rows_.cols ());
+  ds_aux_.setZero (s_aux_.rows (), s_aux_.cols ());
+  CommUnsGrad<Scalar> grad{ds_rows_, ds_xy_, ds_aux_};
+  const Scalar comm = commUnsLoss (s_rows_, rows, s_xy_, s_aux_, &grad, weight * Scalar (options_.gamma), threads);
+  Matrix d_phi_xf_rows = Matrix::Zero (phi_xf_rows.rows (), phi_xf_rows.cols ());
+  softMapBackward (phi_xf_rows, phi.x.phi, s_rows_, tau, ds_rows_, d_phi_xf_rows, phi.x.d_phi, threads);
+  for (std::size_t k = 0; k < rows.size (); ++k)
+    phi.x_flipped.d_phi.row (rows[k]) += d_phi_xf_rows.row (k);
+  softMapBackward (phi.y.phi, phi.y_flipped.phi, s_aux_, tau, ds_aux_, phi.y.d_phi, phi.y_flipped.d_phi, threads);
+  pairMatchBackward (phi);
+  return {nn, comm};
+}
+
+template <typename Scalar>
+Scalar
+TrainingStep<Scalar>::pairMatchLoss (const TrainingPair<Scalar>& pair, const PairEmbeddings& phi, Scalar weight)
+{
+  softMap (phi.x.phi, phi.y.phi, Scalar (options_.tau), s_xy_, network_.getNumberOfThreads ());
+  ds_xy_.setZero (s_xy_.rows (), s_xy_.cols ());
+  return matchLoss (s_xy_, pair.y, pair.map_xy, &ds_xy_, weight);
+}
+
+template <typename Scalar>
+void
+TrainingStep<Scalar>::pairMatchBackward (PairEmbeddings& phi)
+{
+  softMapBackward (phi.x.phi, phi.y.phi, s_xy_, Scalar (options_.tau), ds_xy_, phi.x.d_phi, phi.y.d_phi,
+                   network_.getNumberOfThreads ());
+}
+
+template <typename Scalar>
+Scalar
+TrainingStep<Scalar>::flipMatchLoss (const MatrixT<Scalar>& points, const std::vector<int>& sym, CloudEmbedding& cloud,
+                                     CloudEmbedding& flipped, Scalar weight)
+{
+  const int threads = network_.getNumberOfThreads ();
+  const Scalar tau = Scalar (options_.tau);
+  softMap (cloud.phi, flipped.phi, tau, s_aux_, threads);
+  ds_aux_.setZero (s_aux_.rows (), s_aux_.cols ());
+  const Scalar loss = matchLoss (s_aux_, flip (points), sym, &ds_aux_, weight);
+  softMapBackward (cloud.phi, flipped.phi, s_aux_, tau, ds_aux_, cloud.d_phi, flipped.d_phi, threads);
+  return loss;
+}
+
+template <typename Scalar>
+std::vector<int>
+TrainingStep<Scalar>::commRows (int n, std::uint64_t seed) const
+{
+  if (options_.comm_rows > 0 && options_.comm_rows < n)
+    return Random (seed).sampleWithoutReplacement (n, options_.comm_rows);
+  std::vector<int> rows (n);
+  for (int i = 0; i < n; ++i)
+    rows[i] = i;
+  return rows;
 }
 
 template <typename Scalar>

@@ -146,10 +146,80 @@ public:
   }
 
 private:
+  /** \brief The embedding of one cloud of the batch and the gradient of the loss with respect to it. */
+  struct CloudEmbedding
+  {
+    MatrixT<Scalar> phi, d_phi;
+  };
+  /** \brief The embeddings of one pair's clouds; the flipped copies Xf, Yf stay empty when the
+   * objective has none.
+   */
+  struct PairEmbeddings
+  {
+    CloudEmbedding x, x_flipped, y, y_flipped;
+  };
+  /** \brief One pair's loss terms, unweighted: L_NN of X -> Y and the objective's regularizer. */
+  struct PairLoss
+  {
+    Scalar nn, regularizer;
+  };
+
   bool
   checkBatch (const std::vector<TrainingPair<Scalar>>& batch) const;
   int
   cloudsPerPair () const;
+  /** \brief The points reflected along the options' flip axis. */
+  MatrixT<Scalar>
+  flip (const MatrixT<Scalar>& points) const;
+  /** \brief Zeroes the gradients and runs the network over all the batch's clouds; offsets
+   * receives where each cloud starts in the batch (and, last, its size).
+   */
+  bool
+  forwardBatch (const std::vector<TrainingPair<Scalar>>& batch, std::vector<int>& offsets);
+  /** \brief The pair's clouds in the batch's order: X, Y, or X, Xf, Y, Yf with flipped copies. */
+  std::vector<CloudEmbedding*>
+  batchOrder (PairEmbeddings& phi) const;
+  /** \brief Copies out the embeddings of the pair whose clouds start at offsets[0], with zero gradients. */
+  void
+  getPairEmbeddings (const int* offsets, PairEmbeddings& phi);
+  /** \brief Writes the pair's embedding gradients into the batch's. */
+  void
+  setPairGradients (const int* offsets, PairEmbeddings& phi);
+
+  /** \brief The pair's objective's loss; adds its gradients to phi's. seed draws the rows of
+   * the unsupervised estimator.
+   */
+  PairLoss
+  pairLoss (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight, std::uint64_t seed);
+  /** \brief One per Objective: the pair's loss terms, their gradients added to phi's. */
+  PairLoss
+  nnObjective (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight);
+  PairLoss
+  nnNnsymObjective (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight);
+  PairLoss
+  supObjective (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight);
+  PairLoss
+  unsupObjective (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight, std::uint64_t seed);
+
+  /** \brief The soft map X -> Y (s_xy_) and its match loss, whose gradient it puts in ds_xy_;
+   * the objective may add its regularizer's before pairMatchBackward.
+   */
+  Scalar
+  pairMatchLoss (const TrainingPair<Scalar>& pair, const PairEmbeddings& phi, Scalar weight);
+  /** \brief Backward of the soft map X -> Y from ds_xy_ into the gradients of X and Y. */
+  void
+  pairMatchBackward (PairEmbeddings& phi);
+  /** \brief The match loss of the self-map of a cloud onto its flipped copy, whose ground truth
+   * is i -> sym[i] (the copy keeps the cloud's point order); adds its gradients to both.
+   */
+  Scalar
+  flipMatchLoss (const MatrixT<Scalar>& points, const std::vector<int>& sym, CloudEmbedding& cloud,
+                 CloudEmbedding& flipped, Scalar weight);
+  /** \brief The rows of X the unsupervised estimator uses for a cloud of n points: all of them,
+   * or options_.comm_rows drawn from seed.
+   */
+  std::vector<int>
+  commRows (int n, std::uint64_t seed) const;
   /** \brief The options' match loss of soft map s against map (into points when it is L_NN). */
   Scalar
   matchLoss (const RowMatrixT<Scalar>& s, const MatrixT<Scalar>& points, const std::vector<int>& map,
