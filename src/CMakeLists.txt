@@ -13,16 +13,16 @@ target_compile_options(pcl_symmatch_kernels PRIVATE -Wall -Wextra $<$<CXX_COMPIL
 
 # One list per layer, in the order of doc/architecture.md: a layer includes only the ones
 # above it.
-set(SYMMATCH_COMMON_SOURCES common/atomic_file.cpp common/checksum.cpp)
+set(SYMMATCH_COMMON_SOURCES common/atomic_file.cpp common/checksum.cpp common/whole_file.cpp)
 set(SYMMATCH_NN_SOURCES nn/layers.cpp nn/soft_map.cpp nn/losses.cpp nn/point_net.cpp nn/input_normalization.cpp)
 set(SYMMATCH_MODEL_SOURCES model/model_file.cpp model/default_model.cpp)
 set(SYMMATCH_FEATURES_SOURCES features/point_types.cpp features/embedding_estimation.cpp
   features/embedding_correspondence_estimation.cpp)
-set(SYMMATCH_IO_SOURCES io/shape_io.cpp)
+set(SYMMATCH_IO_SOURCES io/shape_io.cpp io/reader_support.cpp io/pcd.cpp io/ply.cpp io/obj_off.cpp io/index_map.cpp)
 set(SYMMATCH_GEOMETRY_SOURCES geometry/geodesic_distance.cpp geometry/laplace_beltrami.cpp)
 set(SYMMATCH_MATCHING_SOURCES matching/nearest_rows.cpp matching/zoomout.cpp)
 set(SYMMATCH_DATA_SOURCES data/dataset.cpp data/synthetic_figure.cpp)
-set(SYMMATCH_VISUALIZATION_SOURCES visualization/svg_plot.cpp)
+set(SYMMATCH_VISUALIZATION_SOURCES visualization/svg_plot.cpp visualization/correspondence_colors.cpp)
 set(SYMMATCH_EVALUATION_SOURCES evaluation/geodesic_error.cpp evaluation/map_error.cpp)
 set(SYMMATCH_TRAINING_SOURCES training/augmentation.cpp training/training_shape.cpp
   training/training_pair_sampler.cpp training/training_step.cpp training/validation.cpp training/trainer.cpp

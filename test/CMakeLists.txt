@@ -3,15 +3,16 @@ include(GoogleTest)
 
 # The suites of the readers, the numeric core and the estimators: what scripts/test.sh runs
 # under the sanitizers (the rest, the programs' suites, would take it past half an hour).
-set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_gemm test_shape_io test_model_file test_dataset
-  test_layers test_losses test_soft_map test_point_net test_training_step test_trainer test_embedding_model
-  test_embedding_estimation test_embedding_correspondence_estimation)
+set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_gemm test_whole_file test_shape_io
+  test_correspondence_colors test_model_file test_dataset test_layers test_losses test_soft_map test_point_net
+  test_training_step test_trainer test_embedding_model test_embedding_estimation
+  test_embedding_correspondence_estimation)
 
 # One gtest suite per file, folder by folder as src/ is laid out (test/<layer>/test_<name>.cpp);
 # apps/ holds the suites of the programs. Each links the library and what support/ (the
 # suites' helpers) and the private headers need.
 set(SYMMATCH_TEST_SUITES
-  common/test_checksum kernels/test_gemm
+  common/test_checksum common/test_whole_file common/test_file_extension kernels/test_gemm
   nn/test_layers nn/test_soft_map nn/test_losses nn/test_point_net
   model/test_embedding_model model/test_model_file
   features/test_point_types features/test_embedding_estimation features/test_embedding_correspondence_estimation
@@ -19,7 +20,7 @@ set(SYMMATCH_TEST_SUITES
   geometry/test_geodesic_distance geometry/test_laplace_beltrami
   matching/test_nearest_rows matching/test_zoomout
   data/test_dataset data/test_synthetic_figure
-  visualization/test_svg_plot
+  visualization/test_svg_plot visualization/test_correspondence_colors
   evaluation/test_geodesic_error evaluation/test_map_error
   training/test_augmentation training/test_training_shape training/test_training_pair_sampler
   training/test_training_step training/test_trainer

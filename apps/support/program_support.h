@@ -2,6 +2,7 @@
 // What the matching programs share: argument checking, the model, and the outputs.
 
 #include "common/atomic_file.h"
+#include "common/file_extension.h"
 #include "support/command_line.h"
 #include <pcl/symmatch/data/dataset.h>
 #include <pcl/symmatch/default_model.h>
@@ -156,9 +157,7 @@ computeZoomOutBasis (const std::string& path, const pcl::PointCloud<pcl::PointXY
 {
   pcl::console::TicToc timer;
   timer.tic ();
-  std::string extension = std::filesystem::path (path).extension ().string ();
-  std::transform (extension.begin (), extension.end (), extension.begin (),
-                  [] (unsigned char c) { return static_cast<char> (std::tolower (c)); });
+  const std::string extension = lowercaseExtension (path);
   std::vector<Eigen::Vector3i> triangles;
   std::string error;
   if (extension == ".off") {

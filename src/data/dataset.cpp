@@ -1,3 +1,4 @@
+#include "common/file_extension.h"
 #include "common/random.h"
 #include <pcl/symmatch/data/dataset.h>
 #include <pcl/symmatch/shape_io.h>
@@ -21,10 +22,7 @@ isOffFile (const fs::directory_entry& entry)
   std::error_code code;
   if (!entry.is_regular_file (code))
     return false;
-  std::string extension = entry.path ().extension ().string ();
-  std::transform (extension.begin (), extension.end (), extension.begin (),
-                  [] (unsigned char c) { return char (std::tolower (c)); });
-  return extension == ".off";
+  return lowercaseExtension (entry.path ()) == ".off";
 }
 
 std::string

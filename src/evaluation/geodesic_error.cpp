@@ -1,5 +1,6 @@
 #include "common/atomic_file.h"
 #include "common/checksum.h"
+#include "common/whole_file.h"
 #include <pcl/symmatch/evaluation/geodesic_error.h>
 #include <pcl/symmatch/geometry/geodesic_distance.h>
 
@@ -7,8 +8,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <filesystem>
+
+#include <unistd.h>
 
 namespace pcl {
 namespace symmatch {
@@ -123,11 +127,21 @@ bool
 GeodesicError::load (const std::string& path, std::uint32_t key, std::size_t vertex_count,
                      const std::vector<int>& sources)
 {
-  std::ifstream in (path, std::ios::binary);
-  if (!in)
-    return false;  // not cached yet
+  // Read in pieces, as it is written, rather than whole: the matrix is never held twice.
+  std::string reason;
+  const int fd = openRegularFile (path, reason);
+  std::FILE* file = fd >= 0 ? ::fdopen (fd, "rb") : nullptr;
+  if (!file) {
+    if (fd >= 0)
+      ::close (fd);
+    std::error_code ignored;
+    if (!std::filesystem::exists (path, ignored))
+      return false;  // not cached yet
+  }
+  bool in = file != nullptr;
+  const auto read = [&] (void* data, std::size_t size) { in = in && std::fread (data, 1, size, file) == size; };
   CacheHeader header;
-  in.read (reinterpret_cast<char*> (&header), sizeof header);
+  read (&header, sizeof header);
   const bool matches = in && std::memcmp (header.magic, kMagic, sizeof kMagic) == 0 &&
                        header.byte_order == kByteOrder && header.key == key && header.vertex_count == vertex_count &&
                        header.source_count == sources.size ();
@@ -136,18 +150,20 @@ GeodesicError::load (const std::string& path, std::uint32_t key, std::size_t ver
   std::uint32_t checksum = 0, stored_checksum = 0;
   if (matches) {
     checksum = crc32 (reinterpret_cast<const char*> (&header), sizeof header);
-    in.read (reinterpret_cast<char*> (stored.data ()), std::streamsize (stored.size () * sizeof (int)));
+    read (stored.data (), stored.size () * sizeof (int));
     checksum = crc32 (reinterpret_cast<const char*> (stored.data ()), stored.size () * sizeof (int), checksum);
     distances.resize (Eigen::Index (sources.size ()), Eigen::Index (vertex_count));
     char* data = reinterpret_cast<char*> (distances.data ());
     const std::size_t bytes = std::size_t (distances.size ()) * sizeof (float);
     for (std::size_t offset = 0; in && offset < bytes; offset += kChunk) {
       const std::size_t size = std::min (kChunk, bytes - offset);
-      in.read (data + offset, std::streamsize (size));
+      read (data + offset, size);
       checksum = crc32 (data + offset, size, checksum);
     }
-    in.read (reinterpret_cast<char*> (&stored_checksum), sizeof stored_checksum);
+    read (&stored_checksum, sizeof stored_checksum);
   }
+  if (file)
+    std::fclose (file);
   if (!matches || !in || stored != sources || stored_checksum != checksum) {
     PCL_WARN ("[pcl::symmatch::GeodesicError] %s holds other or damaged distances; computing them again\n",
               path.c_str ());

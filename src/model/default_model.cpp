@@ -1,8 +1,8 @@
+#include "common/whole_file.h"
 #include <pcl/symmatch/default_model.h>
 
 #include <dlfcn.h>
-
-#include <fstream>
+#include <unistd.h>
 
 namespace pcl {
 namespace symmatch {
@@ -26,8 +26,14 @@ findModel (const std::string& from_libdir, const std::string& in_source)
     beside_library = (slash == std::string::npos ? std::string (".") : library.substr (0, slash)) + "/" + from_libdir;
   }
   for (const std::string& path : {beside_library, in_source})
-    if (!path.empty () && std::ifstream (path).good ())
-      return path;
+    if (!path.empty ()) {
+      std::string ignored;
+      const int fd = openRegularFile (path, ignored);
+      if (fd >= 0) {
+        ::close (fd);
+        return path;
+      }
+    }
   return std::string ();
 }
 

@@ -1,6 +1,7 @@
 #include "common/atomic_file.h"
 #include "common/byte_stream.h"
 #include "common/checksum.h"
+#include "common/whole_file.h"
 #include <pcl/symmatch/model_file.h>
 
 #include <algorithm>
@@ -331,21 +332,9 @@ saveModel (const EmbeddingModel& model, const std::string& path, std::string& er
 EmbeddingModel::Ptr
 loadModel (const std::string& path, std::string& error)
 {
-  std::FILE* file = std::fopen (path.c_str (), "rb");
-  if (!file) {
-    error = "cannot open '" + path + "': " + std::strerror (errno);
-    return nullptr;
-  }
   std::string bytes;
-  char chunk[1 << 16];
-  std::size_t size;
-  while ((size = std::fread (chunk, 1, sizeof chunk, file)) > 0)
-    bytes.append (chunk, size);
-  const bool failed = std::ferror (file) != 0;
-  const int code = errno;
-  std::fclose (file);
-  if (failed) {
-    error = "cannot read '" + path + "': " + std::strerror (code);
+  if (!readWholeFile (path, bytes, error)) {
+    error = "'" + path + "': " + error;
     return nullptr;
   }
   EmbeddingModel::Ptr model = deserializeModel (bytes, error);

@@ -1,12 +1,10 @@
 #include "common/atomic_file.h"
 #include "common/byte_stream.h"
 #include "common/checksum.h"
+#include "common/whole_file.h"
 #include <pcl/symmatch/training/checkpoint.h>
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
+#include <string>
 
 namespace pcl {
 namespace symmatch {
@@ -28,14 +26,11 @@ saveCheckpoint (const Trainer& trainer, const std::string& path, std::string& er
 bool
 loadCheckpoint (Trainer& trainer, const std::string& path, std::string& error)
 {
-  std::ifstream in (path, std::ios::binary);
-  if (!in) {
-    error = "cannot open '" + path + "': " + std::strerror (errno);
+  std::string bytes;
+  if (!readWholeFile (path, bytes, error)) {
+    error = "'" + path + "': " + error;
     return false;
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf ();
-  std::string bytes = buffer.str ();
   if (bytes.size () < 4) {
     error = path + ": not a checkpoint (" + std::to_string (bytes.size ()) + " bytes)";
     return false;

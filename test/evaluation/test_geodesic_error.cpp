@@ -1,5 +1,6 @@
 #include <pcl/symmatch/evaluation/geodesic_error.h>
 
+#include "support/fifo.h"
 #include "support/temporary_directory.h"
 #include "support/test_meshes.h"
 
@@ -113,6 +114,23 @@ TEST_F (GeodesicErrorTest, CacheIsReusedAndReplacedWhenStaleOrDamaged)
   ASSERT_TRUE (stale.computeCached (moved, triangles_, truth_, path, error)) << error;
   EXPECT_FALSE (stale.wasLoaded ());
   EXPECT_FALSE (directory_.hasTemporaryFiles ());
+}
+
+TEST_F (GeodesicErrorTest, AFifoInPlaceOfTheCacheIsReplacedWithoutWaitingForAWriter)
+{
+  const std::string path = directory_.path () + "/sphere.geodesics";
+  ASSERT_TRUE (test::makeFifo (path));
+  GeodesicError measure;
+  std::string error;
+  bool computed = false;
+  EXPECT_TRUE (test::returnsWithoutAWriter (
+      path, [&] { computed = measure.computeCached (cloud_, triangles_, truth_, path, error); }));
+  ASSERT_TRUE (computed) << error;
+  EXPECT_FALSE (measure.wasLoaded ());
+  EXPECT_TRUE (std::filesystem::is_regular_file (path));
+  GeodesicError again;
+  ASSERT_TRUE (again.computeCached (cloud_, triangles_, truth_, path, error)) << error;
+  EXPECT_TRUE (again.wasLoaded ());
 }
 
 TEST_F (GeodesicErrorTest, BadInputIsRefusedWithAReason)

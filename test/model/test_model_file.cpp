@@ -1,6 +1,7 @@
 #include "common/random.h"
 #include <pcl/symmatch/model_file.h>
 
+#include "support/fifo.h"
 #include "support/temporary_directory.h"
 
 #include <gtest/gtest.h>
@@ -239,6 +240,18 @@ TEST_F (ModelFileTest, DirectoryIsRejected)
   std::string error;
   EXPECT_EQ (nullptr, loadModel (dir_, error));
   EXPECT_NE (std::string::npos, error.find ("cannot read")) << error;
+}
+
+TEST_F (ModelFileTest, FifoIsRejectedWithoutWaitingForAWriter)
+{
+  const std::string fifo = dir_ + "/model.fifo";
+  ASSERT_TRUE (test::makeFifo (fifo));
+  std::string error;
+  EmbeddingModel::Ptr model;
+  EXPECT_TRUE (test::returnsWithoutAWriter (fifo, [&] { model = loadModel (fifo, error); }));
+  EXPECT_EQ (nullptr, model);
+  EXPECT_NE (std::string::npos, error.find ("not a regular file")) << error;
+  EXPECT_NE (std::string::npos, error.find ("model.fifo")) << error;
 }
 
 TEST_F (ModelFileTest, EmptyFileIsRejected)

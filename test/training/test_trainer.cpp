@@ -4,6 +4,7 @@
 #include <pcl/symmatch/training/checkpoint.h>
 #include <pcl/symmatch/training/trainer.h>
 
+#include "support/fifo.h"
 #include "support/temporary_directory.h"
 #include "support/thread_sum.h"
 
@@ -247,6 +248,14 @@ TEST_F (TrainerTest, CheckpointsOfOtherRunsAndDamagedFilesAreRefused)
   EXPECT_NE (error.find ("not a checkpoint"), std::string::npos) << error;
   EXPECT_FALSE (loadCheckpoint (fresh, directory_.path () + "/missing", error));
   EXPECT_NE (error.find ("cannot open"), std::string::npos) << error;
+  EXPECT_FALSE (loadCheckpoint (fresh, directory_.path (), error));
+  EXPECT_NE (error.find ("not a regular file"), std::string::npos) << error;
+  const std::string fifo = directory_.path () + "/run.fifo";
+  ASSERT_TRUE (test::makeFifo (fifo));
+  bool loaded = true;
+  EXPECT_TRUE (test::returnsWithoutAWriter (fifo, [&] { loaded = loadCheckpoint (fresh, fifo, error); }));
+  EXPECT_FALSE (loaded);
+  EXPECT_NE (error.find ("not a regular file"), std::string::npos) << error;
   // None of the refusals touched the trainer.
   EXPECT_EQ (fresh.serializeState (), before);
 }

@@ -43,7 +43,8 @@ bool
 saveModel (const EmbeddingModel& model, const std::string& path, std::string& error);
 
 /** \brief Reads and validates a model file (see deserializeModel). Returns nullptr with
- * error set to a one-line reason (prefixed by the path) on any failure.
+ * error set to a one-line reason (prefixed by the path) on any failure; a directory, FIFO or
+ * device is refused at once, without waiting for a writer.
  */
 EmbeddingModel::Ptr
 loadModel (const std::string& path, std::string& error);

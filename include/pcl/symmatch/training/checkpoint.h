@@ -15,8 +15,9 @@ bool
 saveCheckpoint (const Trainer& trainer, const std::string& path, std::string& error);
 
 /** \brief Restores the trainer from a checkpoint of the same run (same options, network and
- * shapes); a damaged, truncated or foreign file is refused with a one-line reason and the
- * trainer is left unchanged.
+ * shapes); a damaged, truncated or foreign file, and a directory, FIFO or device (at once,
+ * without waiting for a writer), is refused with a one-line reason and the trainer is left
+ * unchanged.
  */
 bool
 loadCheckpoint (Trainer& trainer, const std::string& path, std::string& error);
