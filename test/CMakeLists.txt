@@ -68,6 +68,10 @@ add_test(NAME eigen_abi_guard
 # instead of last and alone.
 set_tests_properties(eigen_abi_guard PROPERTIES TIMEOUT 600 COST 1000)
 
+# The layers of doc/architecture.md: what each includes, the document's table, file sizes.
+add_test(NAME architecture_check
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture_check.cmake)
+
 # Command-line programs: bad input gives one line of error and a non-zero exit.
 function(symmatch_expect_failure name expected)
   add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh "${expected}" ${ARGN})

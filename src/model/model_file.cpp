@@ -40,7 +40,7 @@ widthLists (Config& config)
 }
 
 /** \brief Parameter and buffer counts implied by a valid config, computed without
- * allocating (mirrors the layout documented in point_net.h).
+ * allocating, by the network's own walk of its layers.
  */
 struct Layout
 {
@@ -51,26 +51,11 @@ Layout
 layoutOf (const PointNetConfig& config)
 {
   Layout layout;
-  auto add_layer = [&] (std::uint64_t in, std::uint64_t out, bool hidden) {
+  config.forEachLayer ([&] (PointNetConfig::Stage stage, std::uint64_t in, std::uint64_t out) {
+    const bool hidden = stage != PointNetConfig::Stage::OUTPUT;
     layout.parameters += in * out + out + (hidden ? 2 * out : 0);
     layout.buffers += hidden ? 2 * out : 0;
-  };
-  std::uint64_t in = 3;
-  for (int width : config.point_widths) {
-    add_layer (in, width, true);
-    in = width;
-  }
-  const std::uint64_t local_width = in;
-  for (int width : config.global_widths) {
-    add_layer (in, width, true);
-    in = width;
-  }
-  in += local_width;
-  for (int width : config.head_widths) {
-    add_layer (in, width, true);
-    in = width;
-  }
-  add_layer (in, config.embedding_size, false);
+  });
   return layout;
 }
 
@@ -298,7 +283,7 @@ deserializeModel (const std::string& bytes, std::string& error)
   // checkContents bounded the network by the file size; only now is it built.
   auto model = std::make_shared<EmbeddingModel> (config, normalization);
   PointNet<float>& network = model->getNetwork ();
-  // The authoritative layout is PointNet's own; layoutOf only guards the allocation.
+  // Both walk PointNetConfig::forEachLayer; the check keeps a change to one side's counting from misplacing weights.
   if (network.getConfig () != config || network.getParameters ().size () != parameters.size () ||
       network.getBuffers ().size () != buffers.size ()) {
     error = "internal error: the network's parameter layout differs from the model format's";

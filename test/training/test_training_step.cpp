@@ -268,6 +268,21 @@ TEST (TrainingStep, RejectsMalformedBatches)
   EXPECT_FALSE (bad_tau.computeGradients (smallBatch (), values));
 }
 
+TEST (TrainingStep, RejectsAShareBeyondItsGlobalBatch)
+{
+  // Every objective reads its pair's seed from the global batch's list: a share that starts
+  // past a batch of its own size is refused, for each of them, rather than read beyond it.
+  for (Objective objective : {Objective::NN, Objective::NN_NNSYM, Objective::SUP, Objective::UNSUP}) {
+    PointNet<double> network (tinyConfig ());
+    LossOptions options;
+    options.objective = objective;
+    TrainingStep<double> step (network, options);
+    step.setDataParallel (1, 0, {});
+    LossValues values;
+    EXPECT_FALSE (step.computeGradients (smallBatch (), values));
+  }
+}
+
 TEST (Adam, FollowsPyTorchsUpdate)
 {
   // Hand-computed PyTorch steps for one parameter with gradients 0.5 then -1.

@@ -40,22 +40,23 @@ PointNet<Scalar>::PointNet (const PointNetConfig& config) : config_ (config)
     }
     return slots;
   };
-  int in = 3;
-  for (int width : config_.point_widths) {
-    point_slots_.push_back (add_layer (in, width, true));
-    in = width;
-  }
-  const int local_width = in;
-  for (int width : config_.global_widths) {
-    global_slots_.push_back (add_layer (in, width, true));
-    in = width;
-  }
-  in += local_width;  // the head sees [per-point feature | global feature]
-  for (int width : config_.head_widths) {
-    head_slots_.push_back (add_layer (in, width, true));
-    in = width;
-  }
-  output_slots_ = add_layer (in, config_.embedding_size, false);
+  config_.forEachLayer ([&] (PointNetConfig::Stage stage, std::uint64_t in, std::uint64_t out) {
+    const LayerSlots slots = add_layer (int (in), int (out), stage != PointNetConfig::Stage::OUTPUT);
+    switch (stage) {
+    case PointNetConfig::Stage::POINT:
+      point_slots_.push_back (slots);
+      break;
+    case PointNetConfig::Stage::GLOBAL:
+      global_slots_.push_back (slots);
+      break;
+    case PointNetConfig::Stage::HEAD:
+      head_slots_.push_back (slots);
+      break;
+    case PointNetConfig::Stage::OUTPUT:
+      output_slots_ = slots;
+      break;
+    }
+  });
   parameters_.assign (params, Scalar (0));
   gradients_.assign (params, Scalar (0));
   buffers_.assign (buffers, Scalar (0));

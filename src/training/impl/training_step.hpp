@@ -42,9 +42,11 @@ TrainingStep<Scalar>::checkBatch (const std::vector<TrainingPair<Scalar>>& batch
     PCL_ERROR ("[pcl::symmatch::TrainingStep::checkBatch] the batch has no pair\n");
     return false;
   }
-  if (global_pairs_ > 0 && first_pair_ + batch.size () > global_pairs_) {
+  // Every pair reads its seed from the global batch's list (computeGradients).
+  const std::size_t global_pairs = global_pairs_ > 0 ? global_pairs_ : batch.size ();
+  if (first_pair_ + batch.size () > global_pairs) {
     PCL_ERROR ("[pcl::symmatch::TrainingStep::checkBatch] pairs %zu to %zu are beyond the global batch of %zu\n",
-               first_pair_, first_pair_ + batch.size () - 1, global_pairs_);
+               first_pair_, first_pair_ + batch.size () - 1, global_pairs);
     return false;
   }
   if (!(options_.tau > 0) || !std::isfinite (options_.tau) || !std::isfinite (options_.gamma) || options_.gamma < 0 ||

@@ -16,7 +16,9 @@
 namespace pcl {
 namespace symmatch {
 
-/** \brief A per-point descriptor the evaluation can match with. */
+/** \brief A per-point descriptor the evaluation can match with.
+ * \ingroup symmatch
+ */
 enum class DescriptorMethod
 {
   LEARNED,
@@ -27,6 +29,7 @@ enum class DescriptorMethod
 
 /** \brief What the descriptors need: the model, and the radii as fractions of a length
  * unit given per shape (the evaluation uses sqrt (surface area), which an isometry keeps).
+ * \ingroup symmatch
  */
 struct DescriptorOptions
 {

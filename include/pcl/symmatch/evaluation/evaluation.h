@@ -21,6 +21,7 @@ namespace symmatch {
 
 /** \brief What a pair's map is measured against: the shape correspondence between two
  * shapes, or a shape's left/right symmetry (a map from the shape to its mirror image).
+ * \ingroup symmatch
  */
 enum class EvaluationTask
 {
@@ -34,6 +35,7 @@ evaluationTaskName (EvaluationTask task);
 
 /** \brief One evaluated map: source and target as positions in EvaluationPlan::shapes (both
  * the same shape for symmetry).
+ * \ingroup symmatch
  */
 struct EvaluationPair
 {
@@ -41,7 +43,9 @@ struct EvaluationPair
   std::size_t target = 0;
 };
 
-/** \brief The shapes and pairs an evaluation measures. */
+/** \brief The shapes and pairs an evaluation measures.
+ * \ingroup symmatch
+ */
 struct EvaluationPlan
 {
   /** \brief Positions in DatasetDescription::shapes, in the order the pairs first use them. */
@@ -66,7 +70,9 @@ bool
 planEvaluation (const DatasetDescription& dataset, EvaluationTask task, bool train_split, std::size_t pair_limit,
                 EvaluationPlan& plan, std::string& error);
 
-/** \brief How an evaluation runs: the methods, their options, the refinement, the noise. */
+/** \brief How an evaluation runs: the methods, their options, the refinement, the noise.
+ * \ingroup symmatch
+ */
 struct EvaluationOptions
 {
   EvaluationTask task = EvaluationTask::MATCH;
@@ -92,7 +98,9 @@ struct EvaluationOptions
   int threads = 0;
 };
 
-/** \brief A method, raw or refined by ZoomOut, and what it measured. */
+/** \brief A method, raw or refined by ZoomOut, and what it measured.
+ * \ingroup symmatch
+ */
 struct EvaluationVariant
 {
   /** \brief The method's name, with "+zo" when refined. */
@@ -117,7 +125,9 @@ struct EvaluationVariant
   double seconds_per_pair = 0.0;
 };
 
-/** \brief What an evaluation measured. */
+/** \brief What an evaluation measured.
+ * \ingroup symmatch
+ */
 struct EvaluationResult
 {
   EvaluationTask task = EvaluationTask::MATCH;

@@ -36,6 +36,41 @@ struct PointNetConfig
   bool
   isValid (std::string& reason) const;
 
+  /** \brief Where a layer is in the network. */
+  enum class Stage
+  {
+    POINT,   //!< the per-point MLP
+    GLOBAL,  //!< the global MLP, after the max-pool
+    HEAD,    //!< the per-point head
+    OUTPUT   //!< the last linear layer, without batch norm
+  };
+
+  /** \brief Calls visit (stage, in, out) for every layer in the order of the parameter
+   * layout, with its input and output widths: the one walk of the architecture, for the
+   * network's slots and for the counts a model file must hold.
+   */
+  template <typename Visit>
+  void
+  forEachLayer (Visit&& visit) const
+  {
+    std::uint64_t in = 3;
+    for (int width : point_widths) {
+      visit (Stage::POINT, in, std::uint64_t (width));
+      in = std::uint64_t (width);
+    }
+    const std::uint64_t local_width = in;
+    for (int width : global_widths) {
+      visit (Stage::GLOBAL, in, std::uint64_t (width));
+      in = std::uint64_t (width);
+    }
+    in += local_width;  // the head sees [per-point feature | global feature]
+    for (int width : head_widths) {
+      visit (Stage::HEAD, in, std::uint64_t (width));
+      in = std::uint64_t (width);
+    }
+    visit (Stage::OUTPUT, in, std::uint64_t (embedding_size));
+  }
+
   bool
   operator== (const PointNetConfig& other) const;
   bool

@@ -30,6 +30,7 @@ trainingNormalization ();
 
 /** \brief How a training run is driven: its length, when it validates and checkpoints, and
  * where it writes.
+ * \ingroup symmatch
  */
 struct TrainingRunOptions
 {
@@ -61,7 +62,9 @@ struct TrainingRunOptions
   check (std::string& error) const;
 };
 
-/** \brief One row of a training run's log. */
+/** \brief One row of a training run's log.
+ * \ingroup symmatch
+ */
 struct TrainingLogRow
 {
   std::uint64_t iteration = 0;
@@ -73,7 +76,9 @@ struct TrainingLogRow
   double seconds = 0.0;
 };
 
-/** \brief What one iteration of a TrainingRun did. */
+/** \brief What one iteration of a TrainingRun did.
+ * \ingroup symmatch
+ */
 struct TrainingRunStep
 {
   /** \brief The iteration just taken. */
@@ -100,6 +105,7 @@ struct TrainingRunStep
  * parallelism (Trainer::setDataParallel) every process runs one, and the main process alone
  * validates and writes; setProcess says which one this is and how the processes agree to stop.
  * The run never prints: errors come back as one line, progress as each step's result.
+ * \ingroup symmatch
  */
 class TrainingRun
 {
