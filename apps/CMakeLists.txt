@@ -1,5 +1,6 @@
 # What the programs share (support/): argument checking, options, progress and outputs.
-add_library(pcl_symmatch_programs STATIC support/command_line.cpp)
+add_library(pcl_symmatch_programs STATIC support/command_line.cpp support/inputs.cpp support/options.cpp
+  support/outputs.cpp support/zoomout_refinement.cpp)
 target_include_directories(pcl_symmatch_programs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcl_symmatch_programs PUBLIC pcl_symmatch_internal)
 

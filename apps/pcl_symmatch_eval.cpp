@@ -1,15 +1,22 @@
 // Evaluates shape matching or self-symmetry on a benchmark: every test pair (or shape), one
 // or more methods, mean area-normalised geodesic error, accuracy curves (doc/evaluation.md).
+#include "support/inputs.h"
+#include "support/options.h"
+#include "support/outputs.h"
 #include "support/point_descriptors.h"
-#include "support/program_support.h"
 #include "support/progress_bar.h"
+#include "support/zoomout_refinement.h"
 
 #include <pcl/symmatch/data/dataset.h>
+#include <pcl/symmatch/default_model.h>
 #include <pcl/symmatch/evaluation/geodesic_error.h>
 #include <pcl/symmatch/geometry/laplace_beltrami.h>
 #include <pcl/symmatch/matching/nearest_rows.h>
 #include <pcl/symmatch/matching/zoomout.h>
 #include <pcl/symmatch/visualization/svg_plot.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
 
 #include <omp.h>
 

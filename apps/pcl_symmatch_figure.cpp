@@ -1,8 +1,16 @@
 // Writes a synthetic articulated figure in a pose: example input whose ground truth is known.
 // Two figures written with the same -seed and -points correspond point for point.
-#include "support/program_support.h"
+#include "support/options.h"
+#include "support/outputs.h"
 
 #include <pcl/symmatch/data/synthetic_figure.h>
+#include <pcl/symmatch/shape_io.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+
+#include <string>
+#include <vector>
 
 using namespace pcl::console;
 using namespace pcl::symmatch;

@@ -1,8 +1,20 @@
 // Matches two shapes with the learned embedding: each source point gets its nearest target
 // point in descriptor space.
-#include "support/program_support.h"
+#include "support/inputs.h"
+#include "support/options.h"
+#include "support/outputs.h"
+#include "support/zoomout_refinement.h"
 
+#include <pcl/symmatch/default_model.h>
 #include <pcl/symmatch/embedding_correspondence_estimation.h>
+#include <pcl/symmatch/shape_io.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/console/time.h>
+
+#include <string>
+#include <vector>
 
 using namespace pcl::console;
 using namespace pcl::symmatch;

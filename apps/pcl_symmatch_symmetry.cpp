@@ -1,7 +1,19 @@
 // Finds a shape's left/right self-map with the learned embedding.
-#include "support/program_support.h"
+#include "support/inputs.h"
+#include "support/options.h"
+#include "support/outputs.h"
+#include "support/zoomout_refinement.h"
 
+#include <pcl/symmatch/default_model.h>
+#include <pcl/symmatch/shape_io.h>
 #include <pcl/symmatch/symmetry_estimation.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/console/time.h>
+
+#include <string>
+#include <vector>
 
 using namespace pcl::console;
 using namespace pcl::symmatch;

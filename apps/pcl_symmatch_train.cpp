@@ -1,7 +1,9 @@
 // Trains the embedding network on a benchmark's training shapes (or your own), with
 // validation, the best model kept, checkpoints and exact resume (doc/training.md).
+#include "support/inputs.h"
+#include "support/options.h"
+#include "support/outputs.h"
 #include "support/processes.h"
-#include "support/program_support.h"
 #include "support/progress_bar.h"
 
 #include <pcl/symmatch/model_file.h>

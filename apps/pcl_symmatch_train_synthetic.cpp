@@ -1,6 +1,6 @@
 // Trains an embedding model on synthetic articulated figures (SyntheticFigure) in random
 // poses: the model installed by default until one trained on real shapes replaces it.
-#include "support/program_support.h"
+#include "support/options.h"
 
 #include "common/random.h"
 #include "support/command_line.h"

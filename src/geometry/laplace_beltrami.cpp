@@ -1,4 +1,5 @@
 #include <pcl/symmatch/geometry/laplace_beltrami.h>
+#include <pcl/symmatch/shape_io.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
 
@@ -8,8 +9,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <limits>
 #include <numeric>
 
@@ -424,6 +427,28 @@ computeShapeBasis (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::ve
   const bool built = triangles.empty () ? cloudLaplacian (vertices, 30, stiffness, mass, error)
                                         : meshLaplacian (vertices, triangles, stiffness, mass, error);
   return built && computeBasis (stiffness, mass, count, basis, error);
+}
+
+bool
+computeFileBasis (const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& vertices, int count,
+                  LaplacianBasis& basis, bool& used_mesh, std::string& error)
+{
+  std::string extension = std::filesystem::path (path).extension ().string ();
+  std::transform (extension.begin (), extension.end (), extension.begin (),
+                  [] (unsigned char c) { return static_cast<char> (std::tolower (c)); });
+  std::vector<Eigen::Vector3i> triangles;
+  if (extension == ".off") {
+    pcl::PointCloud<pcl::PointXYZ> mesh_vertices;
+    // Without (usable) faces an OFF file is a point cloud, as loadShape reads it.
+    if (!loadMesh (path, mesh_vertices, triangles, error))
+      triangles.clear ();
+  }
+  if (!computeShapeBasis (vertices, triangles, count, basis, error)) {
+    error = path + ": " + error;
+    return false;
+  }
+  used_mesh = !triangles.empty ();
+  return true;
 }
 
 }  // namespace symmatch

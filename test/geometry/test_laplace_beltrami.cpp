@@ -1,14 +1,18 @@
 #include "common/random.h"
 #include <pcl/symmatch/geometry/laplace_beltrami.h>
 
+#include "support/temporary_directory.h"
+#include "support/test_datasets.h"
 #include "support/test_meshes.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <string>
+#include <utility>
 
 using namespace pcl::symmatch;
 using namespace pcl::symmatch::test;
@@ -247,5 +251,49 @@ TEST (LaplaceBeltrami, BadOperatorsAndCountsAreRefused)
   EXPECT_EQ ("no points", error);
   EXPECT_FALSE (computeShapeBasis (cloud, {{0, 1, 99}}, 10, unchanged, error));
   EXPECT_NE (std::string::npos, error.find ("out of range"));
+  EXPECT_EQ (0, unchanged.eigenvectors.size ());
+}
+
+TEST (LaplaceBeltrami, FileBasisIsTheMeshsForAnOffWithFacesElseTheClouds)
+{
+  Cloud sphere;
+  Triangles triangles;
+  icosphere (2, sphere, triangles);
+  TemporaryDirectory directory ("laplace_beltrami");
+  ASSERT_FALSE (directory.path ().empty ());
+  const std::string mesh_path = directory.path () + "/mesh.OFF", faceless_path = directory.path () + "/faceless.off",
+                    ply_path = directory.path () + "/cloud.ply";
+  writeEllipsoid (mesh_path, sphere, triangles, 1.0f, 1.0f, 1.0f, 0.0f);
+  std::ofstream faceless (faceless_path), ply (ply_path);
+  faceless << "OFF\n" << sphere.size () << " 0 0\n";
+  ply << "ply\nformat ascii 1.0\nelement vertex " << sphere.size ()
+      << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (const pcl::PointXYZ& p : sphere) {
+    faceless << p.x << " " << p.y << " " << p.z << "\n";
+    ply << p.x << " " << p.y << " " << p.z << "\n";
+  }
+  faceless.close ();
+  ply.close ();
+
+  LaplacianBasis mesh_basis, cloud_basis;
+  std::string error;
+  ASSERT_TRUE (computeShapeBasis (sphere, triangles, 10, mesh_basis, error)) << error;
+  ASSERT_TRUE (computeShapeBasis (sphere, {}, 10, cloud_basis, error)) << error;
+  const std::pair<std::string, bool> files[] = {{mesh_path, true}, {faceless_path, false}, {ply_path, false}};
+  for (const auto& [path, mesh] : files) {
+    LaplacianBasis basis;
+    bool used_mesh = !mesh;
+    ASSERT_TRUE (computeFileBasis (path, sphere, 10, basis, used_mesh, error)) << path << ": " << error;
+    EXPECT_EQ (mesh, used_mesh) << path;
+    EXPECT_EQ ((mesh ? mesh_basis : cloud_basis).eigenvectors, basis.eigenvectors) << path;
+  }
+
+  // A refusal names the file and leaves the outputs as they were.
+  LaplacianBasis unchanged;
+  bool used_mesh = true;
+  EXPECT_FALSE (computeFileBasis (ply_path, sphere, int (sphere.size ()), unchanged, used_mesh, error));
+  EXPECT_EQ (0u, error.rfind (ply_path + ": ", 0)) << error;
+  EXPECT_NE (std::string::npos, error.find ("fewer than the points")) << error;
+  EXPECT_TRUE (used_mesh);
   EXPECT_EQ (0, unchanged.eigenvectors.size ());
 }

@@ -97,5 +97,15 @@ bool
 computeShapeBasis (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles,
                    int count, LaplacianBasis& basis, std::string& error);
 
+/** \brief computeShapeBasis of a shape read from path, vertices being what loadShape read:
+ * of its mesh Laplacian when path is an OFF file (the extension .off, case-insensitive) with
+ * faces, else of its cloud Laplacian, since an OFF file without (usable) faces is a point
+ * cloud, as loadShape reads it. used_mesh tells which. Returns false with a one-line reason
+ * that names path; basis and used_mesh are then left unchanged.
+ */
+bool
+computeFileBasis (const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& vertices, int count,
+                  LaplacianBasis& basis, bool& used_mesh, std::string& error);
+
 }  // namespace symmatch
 }  // namespace pcl
