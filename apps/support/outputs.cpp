@@ -29,8 +29,7 @@ bool
 writeTextFile (const std::string& path, const std::string& text)
 {
   std::string error;
-  if (replaceFile (
-          path, [&] (int fd, const std::string& temp, std::string& e) { return writeAll (fd, text, temp, e); }, error))
+  if (replaceFileContents (path, text, error))
     return true;
   pcl::console::print_error ("%s\n", error.c_str ());
   return false;

@@ -66,6 +66,14 @@ replaceFile (const std::string& path, const std::function<bool (int, const std::
 }
 
 bool
+replaceFileContents (const std::string& path, const std::string& bytes, std::string& error)
+{
+  return replaceFile (
+      path, [&] (int fd, const std::string& temp, std::string& reason) { return writeAll (fd, bytes, temp, reason); },
+      error);
+}
+
+bool
 writeAll (int fd, const std::string& bytes, const std::string& path, std::string& error)
 {
   std::size_t done = 0;

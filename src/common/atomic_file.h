@@ -16,6 +16,10 @@ replaceFile (const std::string& path,
              const std::function<bool (int fd, const std::string& temp_path, std::string& error)>& fill,
              std::string& error);
 
+/** \brief replaceFile with bytes as the new contents. */
+bool
+replaceFileContents (const std::string& path, const std::string& bytes, std::string& error);
+
 /** \brief Writes all of bytes to fd (path names it in the error). */
 bool
 writeAll (int fd, const std::string& bytes, const std::string& path, std::string& error);

@@ -439,8 +439,9 @@ computeFileBasis (const std::string& path, const pcl::PointCloud<pcl::PointXYZ>&
   std::vector<Eigen::Vector3i> triangles;
   if (extension == ".off") {
     pcl::PointCloud<pcl::PointXYZ> mesh_vertices;
+    std::string no_faces;
     // Without (usable) faces an OFF file is a point cloud, as loadShape reads it.
-    if (!loadMesh (path, mesh_vertices, triangles, error))
+    if (!loadMesh (path, mesh_vertices, triangles, no_faces))
       triangles.clear ();
   }
   if (!computeShapeBasis (vertices, triangles, count, basis, error)) {

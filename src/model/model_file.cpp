@@ -322,10 +322,7 @@ saveModel (const EmbeddingModel& model, const std::string& path, std::string& er
     error = "refusing to save a model that could not be loaded: " + reason;
     return false;
   }
-  const std::string bytes = serializeModel (model);
-  return replaceFile (
-      path, [&] (int fd, const std::string& temp, std::string& reason) { return writeAll (fd, bytes, temp, reason); },
-      error);
+  return replaceFileContents (path, serializeModel (model), error);
 }
 
 EmbeddingModel::Ptr

@@ -157,11 +157,7 @@ SvgPlot::toString () const
 bool
 SvgPlot::save (const std::string& path, std::string& error) const
 {
-  const std::string document = toString ();
-  return replaceFile (
-      path,
-      [&] (int fd, const std::string& temp_path, std::string& e) { return writeAll (fd, document, temp_path, e); },
-      error);
+  return replaceFileContents (path, toString (), error);
 }
 
 }  // namespace symmatch
