@@ -1,4 +1,6 @@
+#include "common/file_extension.h"
 #include <pcl/symmatch/geometry/laplace_beltrami.h>
+#include <pcl/symmatch/shape_io.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
 
@@ -436,6 +438,26 @@ computeShapeBasis (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::ve
   const bool built = triangles.empty () ? cloudLaplacian (vertices, 30, stiffness, mass, error)
                                         : meshLaplacian (vertices, triangles, stiffness, mass, error);
   return built && computeBasis (stiffness, mass, count, basis, error);
+}
+
+bool
+computeFileBasis (const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& vertices, int count,
+                  LaplacianBasis& basis, bool& used_mesh, std::string& error)
+{
+  std::vector<Eigen::Vector3i> triangles;
+  if (lowercaseExtension (path) == ".off") {
+    pcl::PointCloud<pcl::PointXYZ> mesh_vertices;
+    std::string no_faces;
+    // Without (usable) faces an OFF file is a point cloud, as loadShape reads it.
+    if (!loadMesh (path, mesh_vertices, triangles, no_faces))
+      triangles.clear ();
+  }
+  if (!computeShapeBasis (vertices, triangles, count, basis, error)) {
+    error = path + ": " + error;
+    return false;
+  }
+  used_mesh = !triangles.empty ();
+  return true;
 }
 
 }  // namespace symmatch
