@@ -15,12 +15,7 @@ saveCheckpoint (const Trainer& trainer, const std::string& path, std::string& er
   ByteWriter writer;
   writer.bytes () = trainer.serializeState ();
   writer.u32 (crc32 (writer.bytes ().data (), writer.bytes ().size ()));
-  return replaceFile (
-      path,
-      [&] (int fd, const std::string& temp, std::string& reason) {
-        return writeAll (fd, writer.bytes (), temp, reason);
-      },
-      error);
+  return replaceFileContents (path, writer.bytes (), error);
 }
 
 bool

@@ -198,10 +198,7 @@ TrainingRun::checkpoint (std::string& error) const
   if (!saveCheckpoint (trainer_, options_.checkpoint, error))
     return false;
   const std::string text = logText (log_);
-  if (!options_.log.empty () &&
-      !replaceFile (
-          options_.log, [&] (int fd, const std::string& temp, std::string& e) { return writeAll (fd, text, temp, e); },
-          error))
+  if (!options_.log.empty () && !replaceFileContents (options_.log, text, error))
     return false;
   return options_.plot_prefix.empty () || writePlots (options_.plot_prefix, log_, error);
 }
