@@ -3,10 +3,10 @@ include(GoogleTest)
 
 # The suites of the readers, the numeric core and the estimators: what scripts/test.sh runs
 # under the sanitizers (the rest, the programs' suites, would take it past half an hour).
-set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_gemm test_whole_file test_shape_io
-  test_correspondence_colors test_model_file test_dataset test_layers test_losses test_soft_map test_point_net
-  test_training_step test_trainer test_embedding_model test_embedding_estimation
-  test_embedding_correspondence_estimation)
+set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_gemm test_whole_file test_shape_io test_pcd
+  test_ply test_obj_off test_index_map test_correspondence_colors test_model_file test_dataset test_layers
+  test_losses test_soft_map test_point_net test_training_step test_trainer test_embedding_model
+  test_embedding_estimation test_embedding_correspondence_estimation)
 
 # One gtest suite per file, folder by folder as src/ is laid out (test/<layer>/test_<name>.cpp);
 # apps/ holds the suites of the programs. Each links the library and what support/ (the
@@ -16,7 +16,7 @@ set(SYMMATCH_TEST_SUITES
   nn/test_layers nn/test_soft_map nn/test_losses nn/test_point_net
   model/test_embedding_model model/test_model_file
   features/test_point_types features/test_embedding_estimation features/test_embedding_correspondence_estimation
-  io/test_shape_io
+  io/test_shape_io io/test_pcd io/test_ply io/test_obj_off io/test_index_map
   geometry/test_geodesic_distance geometry/test_laplace_beltrami
   matching/test_nearest_rows matching/test_zoomout
   data/test_dataset data/test_synthetic_figure
