@@ -5,7 +5,7 @@
 # - no source file sits directly in src/, and no source file is over 700 lines.
 cmake_minimum_required(VERSION 3.16)
 
-set(layers common kernels nn model geometry features visualization io matching data evaluation training programs)
+set(layers common kernels nn model visualization io geometry features matching data evaluation training programs)
 set(failures "")
 
 # The layer of a file, by its path relative to the repository root.
@@ -71,7 +71,9 @@ foreach(row ${rows})
   endif()
 endforeach()
 if(NOT documented STREQUAL layers)
-  list(APPEND failures "doc/architecture.md lists the layers '${documented}', the tree has '${layers}'")
+  list(JOIN documented " " documented_text)
+  list(JOIN layers " " layers_text)
+  list(APPEND failures "doc/architecture.md lists the layers '${documented_text}', the tree has '${layers_text}'")
 endif()
 
 file(GLOB top_level_sources RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/src/*.cpp)

@@ -33,22 +33,6 @@ datasetPairs (const EvaluationPlan& plan)
   return pairs;
 }
 
-/** \brief The vertex farthest from v: on an icosphere, its antipode. */
-int
-antipode (const Cloud& cloud, int v)
-{
-  int best = v;
-  float farthest = 0.0f;
-  for (std::size_t i = 0; i < cloud.size (); ++i) {
-    const float d = (cloud[i].getVector3fMap () - cloud[v].getVector3fMap ()).squaredNorm ();
-    if (d > farthest) {
-      farthest = d;
-      best = static_cast<int> (i);
-    }
-  }
-  return best;
-}
-
 /** \brief The small datasets of test_datasets.h, described. */
 class EvaluationTest : public ::testing::Test
 {
@@ -160,7 +144,7 @@ TEST (PairErrors, OfKnownMapsOnASphere)
   std::vector<int> identity (sphere.size ()), opposite (sphere.size ()), mixed (sphere.size ());
   std::iota (identity.begin (), identity.end (), 0);
   for (int v = 0; v < int (sphere.size ()); ++v) {
-    opposite[v] = antipode (sphere, v);
+    opposite[v] = test::antipode (sphere, v);
     mixed[v] = v % 2 ? opposite[v] : v;
   }
   const double half_circle = M_PI / std::sqrt (4.0 * M_PI);

@@ -16,22 +16,6 @@ using test::Triangles;
 
 namespace {
 
-/** \brief The vertex farthest from v: on an icosphere, its antipode. */
-int
-antipode (const Cloud& cloud, int v)
-{
-  int best = v;
-  float farthest = 0.0f;
-  for (std::size_t i = 0; i < cloud.size (); ++i) {
-    const float d = (cloud[i].getVector3fMap () - cloud[v].getVector3fMap ()).squaredNorm ();
-    if (d > farthest) {
-      farthest = d;
-      best = static_cast<int> (i);
-    }
-  }
-  return best;
-}
-
 class GeodesicErrorTest : public ::testing::Test
 {
 protected:
@@ -43,7 +27,7 @@ protected:
       truth_.push_back (v);
     truth_.push_back (truth_.front ());  // rows may repeat a vertex, as FAUST-R's do
     for (int v : truth_)
-      opposite_.push_back (antipode (cloud_, v));
+      opposite_.push_back (test::antipode (cloud_, v));
   }
 
   Cloud cloud_;

@@ -61,6 +61,22 @@ icosphere (int levels, Cloud& cloud, Triangles& triangles)
 /** \brief The unit square as a (cells + 1)^2 grid of vertices, each cell split along
  * alternating diagonals so that the mesh has no preferred direction.
  */
+/** \brief The vertex farthest from v: on an icosphere, its antipode. */
+inline int
+antipode (const Cloud& cloud, int v)
+{
+  int best = v;
+  float farthest = 0.0f;
+  for (std::size_t i = 0; i < cloud.size (); ++i) {
+    const float d = (cloud[i].getVector3fMap () - cloud[v].getVector3fMap ()).squaredNorm ();
+    if (d > farthest) {
+      farthest = d;
+      best = static_cast<int> (i);
+    }
+  }
+  return best;
+}
+
 inline void
 flatGrid (int cells, Cloud& cloud, Triangles& triangles)
 {
