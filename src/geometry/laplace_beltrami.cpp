@@ -206,9 +206,10 @@ surfaceArea (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<E
 {
   double area = 0.0;
   for (const Eigen::Vector3i& t : triangles) {
-    const Eigen::Vector3f a = vertices[t[0]].getVector3fMap (), b = vertices[t[1]].getVector3fMap (),
-                          c = vertices[t[2]].getVector3fMap ();
-    area += 0.5 * double ((b - a).cross (c - a).norm ());
+    const Eigen::Vector3d a = vertices[t[0]].getVector3fMap ().cast<double> (),
+                          b = vertices[t[1]].getVector3fMap ().cast<double> (),
+                          c = vertices[t[2]].getVector3fMap ().cast<double> ();
+    area += 0.5 * (b - a).cross (c - a).norm ();
   }
   return area;
 }
@@ -239,7 +240,7 @@ meshLaplacian (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector
   Eigen::VectorXd mass = Eigen::VectorXd::Zero (n);
   std::vector<int> parent (n);
   std::iota (parent.begin (), parent.end (), 0);
-  double area = 0.0, edge_length_sum = 0.0;
+  double edge_length_sum = 0.0;
   for (std::size_t f = 0; f < triangles.size (); ++f) {
     const Eigen::Vector3i& triangle = triangles[f];
     const std::string name = "triangle " + std::to_string (f);
@@ -258,7 +259,6 @@ meshLaplacian (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector
       error = name + " has zero area";
       return false;
     }
-    area += 0.5 * double_area;
     addTriangle ({triangle[0], triangle[1], triangle[2]}, points, double_area, 1.0, stiffness, mass);
     for (int c = 0; c < 3; ++c) {
       const int i = triangle[c], j = triangle[(c + 1) % 3];
@@ -274,7 +274,7 @@ meshLaplacian (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector
   laplacian.stiffness.resize (n, n);
   laplacian.stiffness.setFromTriplets (stiffness.begin (), stiffness.end ());
   laplacian.mass = std::move (mass);
-  laplacian.area = area;
+  laplacian.area = surfaceArea (vertices, triangles);
   laplacian.mean_edge_length = edge_length_sum / static_cast<double> (3 * triangles.size ());
   laplacian.component.resize (n);
   for (int v = 0; v < n; ++v)

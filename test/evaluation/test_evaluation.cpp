@@ -209,6 +209,7 @@ TEST (SurfaceArea, OfTheUnitSquareAndASphere)
   std::string error;
   ASSERT_TRUE (meshLaplacian (cloud, triangles, laplacian, error)) << error;
   EXPECT_NEAR (surfaceArea (cloud, triangles), laplacian.area, 1e-5 * laplacian.area);
+  EXPECT_EQ (surfaceArea (cloud, triangles), laplacian.area);  // one computation serves both
 }
 
 TEST (ReflectThroughCentroid, KeepsThePointOrder)

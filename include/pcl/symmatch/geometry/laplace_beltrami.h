@@ -42,11 +42,9 @@ bool
 meshLaplacian (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles,
                MeshLaplacian& laplacian, std::string& error);
 
-/** \brief The surface area of a triangle mesh: each triangle's area in single precision, from
- * its vertices as stored, summed in double. The length unit of the evaluation (sqrt (area))
- * and of its descriptors' radii. MeshLaplacian::area, which works on the vertices in double
- * precision, can differ from it in the last bits. Every index must name a vertex (as
- * loadMesh and loadDatasetShape ensure).
+/** \brief The surface area of a triangle mesh, in double precision: MeshLaplacian::area, and
+ * the length unit of the evaluation (sqrt (area)) and of its descriptors' radii. Every index
+ * must name a vertex (as loadMesh and loadDatasetShape ensure).
  */
 double
 surfaceArea (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles);
