@@ -1,4 +1,5 @@
 #include "common/atomic_file.h"
+#include "common/whole_file.h"
 #include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/training/checkpoint.h>
 #include <pcl/symmatch/training/training_run.h>
@@ -7,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 
 namespace pcl {
 namespace symmatch {
@@ -19,7 +20,10 @@ std::vector<TrainingLogRow>
 readLog (const std::string& path, std::uint64_t iteration)
 {
   std::vector<TrainingLogRow> rows;
-  std::ifstream in (path);
+  std::string bytes, error;
+  if (!readWholeFile (path, bytes, error))
+    return rows;  // no earlier log: the run's rows start here
+  std::istringstream in (bytes);
   std::string line;
   std::getline (in, line);  // header
   while (std::getline (in, line)) {
