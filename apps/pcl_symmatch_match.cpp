@@ -34,6 +34,9 @@ printUsage (const char* program)
               "  -truth FILE        the true map (same format as -map): report the mean error\n"
               "  -reciprocal        keep only mutual nearest neighbours\n"
               "  -max_distance F    largest descriptor distance of a match\n"
+              "  -aligned           the shapes already stand as the model's training shapes did: keep\n"
+              "                     their own axes (a model trained with -frame principal otherwise\n"
+              "                     finds each shape's frame itself)\n"
               "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
@@ -48,7 +51,7 @@ main (int argc, char** argv)
   std::vector<std::string> files;
   const int status = program::parseArguments (
       argc, argv, program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-max_distance", "-threads"}),
-      {"-reciprocal", "-zoomout"}, 2, "a source and a target shape", printUsage, files);
+      {"-reciprocal", "-aligned", "-zoomout"}, 2, "a source and a target shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path;
@@ -85,6 +88,7 @@ main (int argc, char** argv)
   matcher.setModel (model);
   matcher.setNumberOfThreads (unsigned (threads));
   matcher.setReciprocal (find_switch (argc, argv, "-reciprocal"));
+  matcher.setFrameChoice (find_switch (argc, argv, "-aligned") ? FrameChoice::INPUT_AXES : FrameChoice::CHOOSE);
   if (max_distance >= 0)
     matcher.setMaxDescriptorDistance (max_distance);
   matcher.setInputSource (source);

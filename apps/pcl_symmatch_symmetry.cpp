@@ -30,7 +30,10 @@ printUsage (const char* program)
               "  -map FILE          one line per point: the 0-based index of its symmetric point (-1: none)\n"
               "  -colored FILE.ply  the shape with symmetric points in one colour\n"
               "  -truth FILE        the true self-map (same format as -map): report the mean error\n"
-              "  -axis x|y|z        the axis the shape is reflected along (default x)\n"
+              "  -axis x|y|z        the axis the shape is reflected along (default x; any serves a model\n"
+              "                     trained with -frame principal)\n"
+              "  -aligned           the shape already stands as the model's training shapes did: keep\n"
+              "                     its own axes\n"
               "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
@@ -45,7 +48,7 @@ main (int argc, char** argv)
   std::vector<std::string> files;
   const int status = program::parseArguments (
       argc, argv, program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-axis", "-threads"}),
-      {"-zoomout"}, 1, "one shape", printUsage, files);
+      {"-aligned", "-zoomout"}, 1, "one shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultSymmetryModelPath (), map_path, colored_path, truth_path, axis_name = "x";
@@ -83,12 +86,16 @@ main (int argc, char** argv)
   symmetry.setModel (model);
   symmetry.setAxis (int (axes.find (axis_name[0])));
   symmetry.setNumberOfThreads (unsigned (threads));
+  symmetry.setFrameChoice (find_switch (argc, argv, "-aligned") ? FrameChoice::INPUT_AXES : FrameChoice::CHOOSE);
   symmetry.setInputCloud (cloud);
   pcl::Correspondences correspondences;
   std::vector<int> self_map;
   if (!symmetry.compute (correspondences, self_map))
     return 1;  // the estimator has said why
   print_info ("embedding and matching: %.0f ms\n", timer.toc ());
+  const Eigen::Vector4f& plane = symmetry.getSymmetryPlane ();
+  print_info ("symmetry plane: normal (%.4f, %.4f, %.4f), %.4f from the origin\n", plane[0], plane[1], plane[2],
+              -plane[3]);
   if (zoomout) {
     // The same refinement as for two shapes, from the symmetry map, with one basis for both.
     LaplacianBasis basis;

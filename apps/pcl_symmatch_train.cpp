@@ -61,7 +61,12 @@ printUsage (const char* program)
               "  -noise F              Gaussian noise sigma as a fraction of the height (default 0: off)\n"
               "  -outliers F           fraction of points replaced by uniform ones in the box (default 0)\n"
               "  -scale F              largest random stretch of each axis, as 1 + F (default 0: off)\n"
-              "  -rotation F           largest random rotation about the up axis, radians (default 0)\n"
+              "  -frame F              the frame the model sees a cloud in: centroid (default: the cloud's\n"
+              "                        own axes, centred and scaled) or principal (its principal axes,\n"
+              "                        so that the model does not depend on how a cloud is turned;\n"
+              "                        doc/training.md)\n"
+              "  -rotation F           largest random rotation about the up axis, radians (default 0;\n"
+              "                        not with -frame principal)\n"
               "  -mirror F             probability that a cloud is its shape's mirror image, its ground\n"
               "                        truth carried over by the symmetry (needs it; default 0: off)\n"
               "  -validation_shapes N  the last N training shapes are held out for validation (default 8)\n"
@@ -94,6 +99,7 @@ struct Settings
   int validation_shapes = 8, validation_pairs = 20, validation_rows = 1000;
   double memory_limit = 0.9 * program::physicalMemoryGb ();
   EmbeddingModel::Ptr initial;
+  InputNormalization::Mode frame = InputNormalization::Mode::CENTROID_RMS;
 };
 
 /** \brief Reads and checks the command line; -1 to go on, else the exit code. */
@@ -122,6 +128,7 @@ readSettings (int argc, char** argv, Settings& settings)
                                                "-outliers",
                                                "-scale",
                                                "-rotation",
+                                               "-frame",
                                                "-mirror",
                                                "-validation_shapes",
                                                "-validation_pairs",
@@ -144,7 +151,8 @@ readSettings (int argc, char** argv, Settings& settings)
   const std::string stem = run.output.size () > 6 && run.output.compare (run.output.size () - 6, 6, ".model") == 0
                                ? run.output.substr (0, run.output.size () - 6)
                                : run.output;
-  std::string objective = "sup", nn_loss = "position", subsampling = "random", schedule = "constant", init_path;
+  std::string objective = "sup", nn_loss = "position", subsampling = "random", schedule = "constant", init_path,
+              frame = "centroid";
   run.checkpoint = stem + ".checkpoint";
   run.log = stem + ".csv";
   run.plot_prefix = stem;
@@ -156,6 +164,7 @@ readSettings (int argc, char** argv, Settings& settings)
   parse_argument (argc, argv, "-log", run.log);
   parse_argument (argc, argv, "-plot", run.plot_prefix);
   parse_argument (argc, argv, "-init", init_path);
+  parse_argument (argc, argv, "-frame", frame);
 
   if (!parseObjective (objective, options.loss.objective)) {
     print_error ("unknown objective '%s' (sup, unsup, nn or nn_nnsym)\n", objective.c_str ());
@@ -165,6 +174,12 @@ readSettings (int argc, char** argv, Settings& settings)
     print_error ("unknown nn_loss '%s' (position or likelihood)\n", nn_loss.c_str ());
     return 1;
   }
+  if (frame != "centroid" && frame != "principal") {
+    print_error ("unknown frame '%s' (centroid or principal)\n", frame.c_str ());
+    return 1;
+  }
+  settings.frame =
+      frame == "principal" ? InputNormalization::Mode::PRINCIPAL_FRAME : InputNormalization::Mode::CENTROID_RMS;
   if (!parseSubsampling (subsampling, options.augmentation.subsampling)) {
     print_error ("unknown subsampling '%s' (random or farthest)\n", subsampling.c_str ());
     return 1;
@@ -310,7 +325,7 @@ main (int argc, char** argv)
   if (!loadShapes (argc, argv, settings.validation_shapes, timer, dataset, training, held_out))
     return 1;
   std::string error;
-  Trainer trainer (options, settings.config, trainingNormalization ());
+  Trainer trainer (options, settings.config, trainingNormalization (settings.frame));
   if ((settings.initial && !trainer.setInitialModel (*settings.initial, error)) ||
       !trainer.setShapes (std::move (training), error) ||
       (processes.getSize () > 1 &&

@@ -23,7 +23,10 @@ static_assert (std::numeric_limits<float>::is_iec559 && sizeof (float) == 4,
                "the model file stores floats as IEEE-754 binary32 bit patterns");
 
 constexpr char kMagic[8] = {'S', 'Y', 'M', 'M', 'A', 'T', 'C', 'H'};
+// Version 2 adds the reference embeddings of a PRINCIPAL_FRAME model; a model without them is
+// written as version 1, byte for byte as before.
 constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kReferenceVersion = 2;
 constexpr std::size_t kHeaderSizeOffset = 12;
 // Caps the architecture lists so that a corrupted header cannot describe absurd networks.
 constexpr std::uint32_t kMaxLayers = 64;
@@ -64,7 +67,8 @@ layoutOf (const PointNetConfig& config)
  */
 bool
 checkContents (const PointNetConfig& config, const InputNormalization& normalization,
-               const std::vector<float>& parameters, const std::vector<float>& buffers, std::string& error)
+               const std::vector<float>& parameters, const std::vector<float>& buffers,
+               const std::vector<float>& reference, std::string& error)
 {
   const auto lists = widthLists (config);
   for (std::size_t l = 0; l < lists.size (); ++l)
@@ -101,6 +105,22 @@ checkContents (const PointNetConfig& config, const InputNormalization& normaliza
   for (std::size_t i = 0; i < buffers.size (); ++i)
     if (!std::isfinite (buffers[i])) {
       error = "batch-norm running statistic " + std::to_string (i) + " is not finite";
+      return false;
+    }
+  const bool chooses_frames = normalization.mode == InputNormalization::Mode::PRINCIPAL_FRAME;
+  if (chooses_frames != !reference.empty ()) {
+    error = chooses_frames ? "the model normalises into the principal frame but has no reference embeddings"
+                           : "the model has reference embeddings but does not normalise into the principal frame";
+    return false;
+  }
+  if (reference.size () % std::size_t (config.embedding_size) != 0) {
+    error = "the reference holds " + std::to_string (reference.size ()) + " values, not rows of " +
+            std::to_string (config.embedding_size);
+    return false;
+  }
+  for (std::size_t i = 0; i < reference.size (); ++i)
+    if (!std::isfinite (reference[i])) {
+      error = "reference value " + std::to_string (i) + " is not finite";
       return false;
     }
   // Each hidden layer holds its running means, then its running variances.
@@ -159,6 +179,17 @@ decodeFloats (const std::string& bytes, std::size_t offset, std::size_t count)
   return values;
 }
 
+/** \brief The model's reference embeddings, row after row. */
+std::vector<float>
+referenceValues (const EmbeddingModel& model)
+{
+  const Eigen::MatrixXf& reference = model.getReference ();
+  std::vector<float> values (std::size_t (reference.size ()));
+  Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> (values.data (), reference.rows (),
+                                                                                     reference.cols ()) = reference;
+  return values;
+}
+
 }  // namespace
 
 std::string
@@ -168,10 +199,11 @@ serializeModel (const EmbeddingModel& model)
   const PointNetConfig& config = network.getConfig ();
   const std::vector<float>& parameters = network.getParameters ();
   const std::vector<float>& buffers = network.getBuffers ();
+  const std::vector<float> reference = referenceValues (model);
   const std::size_t widths = config.point_widths.size () + config.global_widths.size () + config.head_widths.size ();
-  ByteWriter writer (40 + 4 * widths + 20 + 4 * (parameters.size () + buffers.size ()));
+  ByteWriter writer (40 + 4 * widths + 28 + 4 * (parameters.size () + buffers.size () + reference.size ()));
   writer.raw (kMagic, sizeof kMagic);
-  writer.u32 (kVersion);
+  writer.u32 (reference.empty () ? kVersion : kReferenceVersion);
   writer.u32 (0);  // header size, patched once the header is written
   for (const auto* list : widthLists (config)) {
     writer.u32 (static_cast<std::uint32_t> (list->size ()));
@@ -188,6 +220,11 @@ serializeModel (const EmbeddingModel& model)
   writer.u64 (buffers.size ());
   for (float value : buffers)
     writer.f32 (value);
+  if (!reference.empty ()) {
+    writer.u64 (reference.size ());
+    for (float value : reference)
+      writer.f32 (value);
+  }
   writer.u32 (crc32 (writer.bytes ().data (), writer.bytes ().size ()));
   return std::move (writer.bytes ());
 }
@@ -208,8 +245,9 @@ deserializeModel (const std::string& bytes, std::string& error)
   std::uint32_t version, header_size;
   if (!reader.skip (sizeof kMagic, "magic") || !reader.u32 (version, "format version"))
     return nullptr;
-  if (version != kVersion) {
-    error = "model format version " + std::to_string (version) + ", this build reads " + std::to_string (kVersion);
+  if (version != kVersion && version != kReferenceVersion) {
+    error = "model format version " + std::to_string (version) + ", this build reads " + std::to_string (kVersion) +
+            " and " + std::to_string (kReferenceVersion);
     return nullptr;
   }
 
@@ -226,10 +264,11 @@ deserializeModel (const std::string& bytes, std::string& error)
       !reader.u32 (rms_bits, "normalisation scale"))
     return nullptr;
   const std::size_t header_end = reader.position ();
-  std::uint64_t counts[2];
-  std::size_t offsets[2];
-  const char* count_names[2] = {"parameter", "buffer"};
-  for (int s = 0; s < 2; ++s) {
+  std::uint64_t counts[3] = {0, 0, 0};
+  std::size_t offsets[3] = {0, 0, 0};
+  const char* count_names[3] = {"parameter", "buffer", "reference value"};
+  const int sections = version == kReferenceVersion ? 3 : 2;
+  for (int s = 0; s < sections; ++s) {
     if (!reader.u64 (counts[s], (std::string (count_names[s]) + " count").c_str ()))
       return nullptr;
     if (counts[s] > reader.remaining () / 4) {
@@ -277,7 +316,12 @@ deserializeModel (const std::string& bytes, std::string& error)
   std::memcpy (&normalization.target_rms, &rms_bits, sizeof rms_bits);
   std::vector<float> parameters = decodeFloats (bytes, offsets[0], counts[0]);
   std::vector<float> buffers = decodeFloats (bytes, offsets[1], counts[1]);
-  if (!checkContents (config, normalization, parameters, buffers, error))
+  const std::vector<float> reference = decodeFloats (bytes, offsets[2], counts[2]);
+  if (version == kReferenceVersion && reference.empty ()) {
+    error = "a version 2 model file without reference embeddings";
+    return nullptr;
+  }
+  if (!checkContents (config, normalization, parameters, buffers, reference, error))
     return nullptr;
 
   // checkContents bounded the network by the file size; only now is it built.
@@ -291,6 +335,9 @@ deserializeModel (const std::string& bytes, std::string& error)
   }
   network.getParameters () = std::move (parameters);
   network.getBuffers () = std::move (buffers);
+  model->setReference (Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> (
+      reference.data (), Eigen::Index (reference.size () / std::size_t (config.embedding_size)),
+      config.embedding_size));
   return model;
 }
 
@@ -303,8 +350,13 @@ saveModel (const EmbeddingModel& model, const std::string& path, std::string& er
   }
   const PointNet<float>& network = model.getNetwork ();
   std::string reason;
+  if (model.getReference ().size () > 0 && model.getReference ().cols () != model.getEmbeddingSize ()) {
+    error = "refusing to save a model whose reference rows have " + std::to_string (model.getReference ().cols ()) +
+            " values, not the embedding size " + std::to_string (model.getEmbeddingSize ());
+    return false;
+  }
   if (!checkContents (network.getConfig (), model.getNormalization (), network.getParameters (), network.getBuffers (),
-                      reason)) {
+                      referenceValues (model), reason)) {
     error = "refusing to save a model that could not be loaded: " + reason;
     return false;
   }

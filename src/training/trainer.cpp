@@ -147,8 +147,45 @@ Trainer::setShapes (std::vector<TrainingShape> shapes, std::string& error)
                 " needs symmetry ground truth, and shape " + shape.name + " has none";
         return false;
       }
+  if (options_.augmentation.rotation > 0 &&
+      model_.getNormalization ().mode == InputNormalization::Mode::PRINCIPAL_FRAME) {
+    error = "rotation augmentation has no effect on a model that normalises into the principal frame";
+    return false;
+  }
   shapes_ = std::move (shapes);
+  orientTrainingShapes (shapes_);
+  updateReference ();
   return true;
+}
+
+void
+Trainer::updateReference ()
+{
+  if (model_.getNormalization ().mode != InputNormalization::Mode::PRINCIPAL_FRAME || shapes_.empty ())
+    return;
+  const std::size_t count = std::min (shapes_.size (), reference_shapes);
+  std::vector<Eigen::MatrixXf> parts (count);
+  Eigen::Index rows = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const TrainingShape& shape = shapes_[i * shapes_.size () / count];
+    const int n = int (shape.vertices.size ());
+    Random random (i);
+    const std::vector<int> picked = random.sampleWithoutReplacement (n, std::min (n, reference_points));
+    Eigen::MatrixXf points (Eigen::Index (picked.size ()), 3), input;
+    for (std::size_t k = 0; k < picked.size (); ++k)
+      points.row (Eigen::Index (k)) = shape.vertices[std::size_t (picked[k])].getVector3fMap ().transpose ();
+    // Training shapes are finite and have an extent (makeTrainingShape), so neither fails.
+    orientedInput (points, model_.getNormalization (), shape.orientation, input);
+    model_.getNetwork ().embed (input, parts[i], options_.threads);
+    rows += parts[i].rows ();
+  }
+  Eigen::MatrixXf reference (rows, model_.getEmbeddingSize ());
+  rows = 0;
+  for (const Eigen::MatrixXf& part : parts) {
+    reference.middleRows (rows, part.rows ()) = part;
+    rows += part.rows ();
+  }
+  model_.setReference (reference);
 }
 
 bool
@@ -168,6 +205,7 @@ Trainer::setInitialModel (const EmbeddingModel& model, std::string& error)
     return false;
   }
   copyWeights (model, model_);
+  updateReference ();
   return true;
 }
 
@@ -198,6 +236,7 @@ Trainer::step (LossValues& values, std::string& error)
     return false;
   }
   ++iteration_;
+  updateReference ();
   return true;
 }
 
@@ -317,6 +356,7 @@ Trainer::deserializeState (const std::string& bytes, std::string& error)
     return false;
   }
   copyWeights (*model, model_);
+  updateReference ();
   adam_.setStep (adam_step);
   adam_.getFirstMoment () = std::move (first);
   adam_.getSecondMoment () = std::move (second);

@@ -106,14 +106,15 @@ private:
  */
 bool
 networkInput (const pcl::PointCloud<pcl::PointXYZ>& clean, const AugmentationOptions& augmentation,
-              const InputNormalization& normalization, bool mirrored, Random& random, MatrixT<float>& out)
+              const InputNormalization& normalization, const Eigen::Matrix3d& orientation, bool mirrored,
+              Random& random, MatrixT<float>& out)
 {
   pcl::PointCloud<pcl::PointXYZ> cloud = clean;
   augment (cloud, augmentation, random);
   Eigen::MatrixXf points (Eigen::Index (cloud.size ()), 3);
   for (std::size_t k = 0; k < cloud.size (); ++k)
     points.row (Eigen::Index (k)) = cloud[k].getVector3fMap ().transpose ();
-  if (!normalization.apply (points, out))
+  if (!orientedInput (points, normalization, orientation, out))
     return false;
   if (mirrored)
     out.col (0) = -out.col (0);
@@ -121,6 +122,22 @@ networkInput (const pcl::PointCloud<pcl::PointXYZ>& clean, const AugmentationOpt
 }
 
 }  // namespace
+
+bool
+orientedInput (const Eigen::MatrixXf& points, const InputNormalization& normalization,
+               const Eigen::Matrix3d& orientation, Eigen::MatrixXf& out)
+{
+  std::vector<InputTransform> candidates;
+  if (!normalization.candidates (points, candidates))
+    return false;
+  std::size_t nearest = 0;
+  for (std::size_t c = 1; c < candidates.size (); ++c)
+    if ((candidates[c].rotation * orientation.transpose ()).trace () >
+        (candidates[nearest].rotation * orientation.transpose ()).trace ())
+      nearest = c;
+  out = candidates[nearest].apply (points);
+  return true;
+}
 
 bool
 makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, const AugmentationOptions& augmentation,
@@ -167,8 +184,8 @@ makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, co
     for (std::size_t k = 0; k < sy.size (); ++k)
       result.sym_y[k] = sampled_y.nearest (y.symmetric_vertex[sy[k]]);
   }
-  if (!networkInput (sampled_x.points (), augmentation, normalization, mirror_x, random, result.x) ||
-      !networkInput (sampled_y.points (), augmentation, normalization, mirror_y, random, result.y)) {
+  if (!networkInput (sampled_x.points (), augmentation, normalization, x.orientation, mirror_x, random, result.x) ||
+      !networkInput (sampled_y.points (), augmentation, normalization, y.orientation, mirror_y, random, result.y)) {
     error = "shapes '" + x.name + "', '" + y.name + "': a sampled cloud could not be normalised (all points coincide)";
     return false;
   }

@@ -61,10 +61,10 @@ writePlots (const std::string& prefix, const std::vector<TrainingLogRow>& rows, 
 }  // namespace
 
 InputNormalization
-trainingNormalization ()
+trainingNormalization (InputNormalization::Mode mode)
 {
   InputNormalization normalization;
-  normalization.mode = InputNormalization::Mode::CENTROID_RMS;
+  normalization.mode = mode;
   normalization.target_rms = kTrainingTargetRms;
   return normalization;
 }

@@ -3,6 +3,8 @@
 #include <pcl/common/point_tests.h>
 #include <pcl/kdtree/kdtree_flann.h>
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -125,6 +127,30 @@ makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& e
       out.symmetric_vertex[v] = shape.symmetry_rows[out.row_of_vertex[v]];
   }
   return true;
+}
+
+void
+orientTrainingShapes (std::vector<TrainingShape>& shapes)
+{
+  if (shapes.empty ())
+    return;
+  const auto centredRows = [] (const TrainingShape& shape) {
+    Eigen::MatrixXd rows (Eigen::Index (shape.row_vertex.size ()), 3);
+    for (std::size_t r = 0; r < shape.row_vertex.size (); ++r)
+      rows.row (Eigen::Index (r)) = shape.vertices[std::size_t (shape.row_vertex[r])].getVector3fMap ().cast<double> ();
+    return Eigen::MatrixXd (rows.rowwise () - rows.colwise ().mean ());
+  };
+  const Eigen::MatrixXd target = centredRows (shapes[0]);
+  shapes[0].orientation.setIdentity ();
+  for (std::size_t s = 1; s < shapes.size (); ++s) {
+    if (shapes[s].row_vertex.size () != shapes[0].row_vertex.size ())
+      continue;
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd (centredRows (shapes[s]).transpose () * target,
+                                                 Eigen::ComputeFullU | Eigen::ComputeFullV);
+    // A reflection fits a mirrored pose better, and would swap left and right: proper only.
+    Eigen::Vector3d signs (1.0, 1.0, (svd.matrixV () * svd.matrixU ().transpose ()).determinant () < 0 ? -1.0 : 1.0);
+    shapes[s].orientation = svd.matrixV () * signs.asDiagonal () * svd.matrixU ().transpose ();
+  }
 }
 
 }  // namespace symmatch

@@ -1,10 +1,15 @@
 #include <pcl/symmatch/data/synthetic_figure.h>
 #include <pcl/symmatch/embedding_correspondence_estimation.h>
+#include <pcl/symmatch/geometry/reflection.h>
 #include <pcl/symmatch/symmetry_estimation.h>
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
+#include <cmath>
 #include <limits>
+#include <numeric>
 
 using namespace pcl::symmatch;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
@@ -174,4 +179,66 @@ TEST (SymmetryEstimation, RefusesWhatItCannotUse)
   symmetry.setInputCloud (nan_cloud);
   EXPECT_FALSE (symmetry.compute (correspondences, self_map));
   EXPECT_TRUE (self_map.empty ());
+}
+
+TEST (SymmetryEstimation, ReportsThePlaneOfItsMap)
+{
+  // The figure in its rest pose is symmetric about x = 0 (centroid at its x): the plane found
+  // from the map is that one, turned and moved with the cloud.
+  const SyntheticFigure shape (FigureProportions (), 600, 5);
+  const auto cloud = std::make_shared<Cloud> ();
+  shape.computeCloud (FigurePose (), *cloud);
+  const Eigen::Matrix3f turn = Eigen::AngleAxisf (0.7f, Eigen::Vector3f (1, 2, 3).normalized ()).toRotationMatrix ();
+  const Eigen::Vector3f shift (0.5f, -2.0f, 1.0f);
+  const auto moved = std::make_shared<Cloud> (*cloud);
+  for (auto& p : moved->points)
+    p.getVector3fMap () = turn * p.getVector3fMap () + shift;
+  SymmetryEstimation<pcl::PointXYZ> symmetry;
+  ASSERT_TRUE (symmetry.setModel (smallModel ()));
+  EXPECT_EQ (symmetry.getSymmetryPlane (), Eigen::Vector4f::Zero ());
+  symmetry.setInputCloud (cloud);
+  pcl::Correspondences correspondences;
+  std::vector<int> self_map;
+  ASSERT_TRUE (symmetry.compute (correspondences, self_map));
+  Eigen::Vector4f expected;
+  ASSERT_TRUE (fitSymmetryPlane (*cloud, shape.getSymmetry (), expected));
+  EXPECT_NEAR (std::abs (expected[0]), 1.0f, 1e-4f);
+  EXPECT_LT ((symmetry.getSymmetryPlane () - expected).norm (), 1e-3f);
+
+  // The true map of the moved cloud gives the moved plane, whose normal is the turned x.
+  Eigen::Vector4f plane;
+  ASSERT_TRUE (fitSymmetryPlane (*moved, shape.getSymmetry (), plane));
+  const Eigen::Vector3f normal = turn * expected.head<3> ();
+  const float sign = plane.head<3> ().dot (normal) < 0 ? -1.0f : 1.0f;
+  EXPECT_LT ((sign * plane.head<3> () - normal).norm (), 1e-4f);
+  EXPECT_NEAR (sign * plane[3], expected[3] - normal.dot (shift), 1e-4f);
+}
+
+TEST (SymmetryEstimation, ThePlaneOfAMapWithAFewWrongPairsStays)
+{
+  // Points and their mirror images across a known plane; a tenth of the pairs wrong.
+  const Eigen::Vector3f normal = Eigen::Vector3f (1.0f, 2.0f, -0.5f).normalized ();
+  const float offset = 0.3f;
+  Cloud cloud;
+  std::vector<int> self_map;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3f p (std::sin (1.3f * i), std::cos (0.7f * i), std::sin (0.37f * i + 1.0f));
+    const Eigen::Vector3f mirror = p - 2.0f * (normal.dot (p) + offset) * normal;
+    cloud.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
+    cloud.push_back (pcl::PointXYZ (mirror.x (), mirror.y (), mirror.z ()));
+    self_map.push_back (2 * i + 1);
+    self_map.push_back (2 * i);
+  }
+  for (int i = 0; i < 40; i += 2)
+    self_map[std::size_t (i * 10)] = (i * 37 + 5) % 400;
+  Eigen::Vector4f plane;
+  ASSERT_TRUE (fitSymmetryPlane (cloud, self_map, plane));
+  const float sign = plane.head<3> ().dot (normal) < 0 ? -1.0f : 1.0f;
+  EXPECT_GT (sign * plane.head<3> ().dot (normal), 0.99f);
+  EXPECT_NEAR (sign * plane[3], offset, 0.02f);
+  // A map of no pairs (none, or each point to itself) has no plane.
+  EXPECT_FALSE (fitSymmetryPlane (cloud, std::vector<int> (400, -1), plane));
+  std::vector<int> identity (400);
+  std::iota (identity.begin (), identity.end (), 0);
+  EXPECT_FALSE (fitSymmetryPlane (cloud, identity, plane));
 }

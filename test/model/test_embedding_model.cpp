@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <limits>
+#include <vector>
 
 using namespace pcl::symmatch;
 
@@ -88,4 +91,150 @@ TEST (EmbeddingModel, RejectsBadClouds)
   inf_cloud (0, 0) = std::numeric_limits<float>::infinity ();
   EXPECT_FALSE (model.embed (inf_cloud, out));
   EXPECT_TRUE (model.embed (Eigen::MatrixXf::Random (2, 3), out));  // two distinct points are enough
+}
+
+namespace {
+
+/** \brief smallModel normalising into the principal frame, with the embeddings of points in
+ * the frame of turn `turn` as its reference.
+ */
+EmbeddingModel
+principalModel (const Eigen::MatrixXf& points, std::size_t turn)
+{
+  EmbeddingModel model = smallModel ();
+  InputNormalization normalization;
+  normalization.mode = InputNormalization::Mode::PRINCIPAL_FRAME;
+  model.setNormalization (normalization);
+  std::vector<InputTransform> candidates;
+  EXPECT_TRUE (normalization.candidates (points, candidates));
+  Eigen::MatrixXf reference;
+  EXPECT_TRUE (model.getNetwork ().embed (candidates.at (turn).apply (points), reference, 1));
+  model.setReference (reference);
+  return model;
+}
+
+Eigen::Matrix3f
+turnedBy (double angle, const Eigen::Vector3d& axis)
+{
+  return Eigen::AngleAxisd (angle, axis.normalized ()).toRotationMatrix ().cast<float> ();
+}
+
+}  // namespace
+
+TEST (InputNormalization, CentroidRmsIsTheCentredCloudScaled)
+{
+  // The same bits as centring and scaling in double: models trained before candidates ()
+  // existed see the inputs they were trained on.
+  const SyntheticFigure figure (FigureProportions (), 700, 8);
+  const Eigen::MatrixXf points =
+      (figure.computePoints (FigurePose ()) * 3.0f).rowwise () + Eigen::RowVector3f (1, 2, 3);
+  InputNormalization normalization;
+  normalization.target_rms = 0.3229708f;
+  Eigen::MatrixXf normalized;
+  ASSERT_TRUE (normalization.apply (points, normalized));
+  const Eigen::MatrixXd p = points.cast<double> ();
+  const Eigen::MatrixXd centred = p.rowwise () - p.colwise ().mean ();
+  const double rms = std::sqrt (centred.squaredNorm () / double (p.rows ()));
+  const Eigen::MatrixXf expected = (centred * (double (normalization.target_rms) / rms)).cast<float> ();
+  EXPECT_TRUE (normalized.cwiseEqual (expected).all ());
+}
+
+TEST (InputNormalization, OnlyThePrincipalFrameHasCandidates)
+{
+  const SyntheticFigure figure (FigureProportions (), 300, 9);
+  const Eigen::MatrixXf points = figure.computePoints (FigurePose ());
+  std::vector<InputTransform> candidates;
+  InputNormalization normalization;
+  for (const auto mode : {InputNormalization::Mode::NONE, InputNormalization::Mode::CENTROID_RMS}) {
+    normalization.mode = mode;
+    ASSERT_TRUE (normalization.candidates (points, candidates));
+    EXPECT_EQ (candidates.size (), 1u);
+    EXPECT_EQ (candidates[0].rotation, Eigen::Matrix3d::Identity ());
+  }
+  normalization.mode = InputNormalization::Mode::PRINCIPAL_FRAME;
+  ASSERT_TRUE (normalization.candidates (points, candidates));
+  ASSERT_EQ (candidates.size (), 8u);
+  for (const InputTransform& candidate : candidates) {
+    EXPECT_NEAR (candidate.rotation.determinant (), 1.0, 1e-9);
+    const Eigen::MatrixXf normalized = candidate.apply (points);
+    EXPECT_LT (normalized.colwise ().mean ().norm (), 0.05);
+    EXPECT_NEAR (std::sqrt (normalized.squaredNorm () / 300.0), 1.0, 0.1);  // weighted, so near
+  }
+  std::string reason;
+  EXPECT_TRUE (normalization.isValid (reason));
+}
+
+TEST (EmbeddingModel, PrincipalFrameDescriptorsIgnoreRotation)
+{
+  const SyntheticFigure figure (FigureProportions (), 400, 3);
+  const Eigen::MatrixXf points = figure.computePoints (FigurePose::randomPose (4));
+  const EmbeddingModel model = principalModel (points, 0);
+  Eigen::MatrixXf a;
+  InputTransform used;
+  ASSERT_TRUE (model.embed (points, a, 2, &used));
+  for (const Eigen::Vector3d axis :
+       {Eigen::Vector3d (0, 1, 0), Eigen::Vector3d (1, 2, 3), Eigen::Vector3d (-2, 0, 1)}) {
+    const Eigen::Matrix3f rotation = turnedBy (2.0, axis);
+    const Eigen::MatrixXf moved = ((points * rotation.transpose () * 40.0f).rowwise () + Eigen::RowVector3f (5, 6, -7));
+    Eigen::MatrixXf b;
+    InputTransform moved_used;
+    ASSERT_TRUE (model.embed (moved, b, 2, &moved_used));
+    EXPECT_LT ((a - b).cwiseAbs ().maxCoeff (), 1e-3f);
+    // The frame used turned with the cloud: it brings both to the same coordinates.
+    EXPECT_LT ((used.apply (points) - moved_used.apply (moved)).cwiseAbs ().maxCoeff (), 1e-3f);
+    EXPECT_NEAR (moved_used.rotation.determinant (), 1.0, 1e-9);
+  }
+}
+
+TEST (EmbeddingModel, ChoosesTheFrameItsReferenceWasMadeIn)
+{
+  const SyntheticFigure figure (FigureProportions (), 600, 10);
+  const Eigen::MatrixXf points = figure.computePoints (FigurePose ());
+  InputNormalization normalization;
+  normalization.mode = InputNormalization::Mode::PRINCIPAL_FRAME;
+  std::vector<InputTransform> candidates;
+  ASSERT_TRUE (normalization.candidates (points, candidates));
+  for (std::size_t turn : {0u, 3u, 6u}) {
+    const EmbeddingModel model = principalModel (points, turn);
+    Eigen::MatrixXf embedding;
+    InputTransform used;
+    ASSERT_TRUE (model.embed (points, embedding, 1, &used));
+    EXPECT_EQ (used.rotation, candidates[turn].rotation) << "turn " << turn;
+  }
+}
+
+TEST (EmbeddingModel, InputAxesKeepTheCloudsOwnFrame)
+{
+  const SyntheticFigure figure (FigureProportions (), 300, 11);
+  const Eigen::MatrixXf points = figure.computePoints (FigurePose ());
+  EmbeddingModel model = principalModel (points, 5);
+  Eigen::MatrixXf embedding;
+  InputTransform used;
+  ASSERT_TRUE (model.embed (points, embedding, 1, &used, FrameChoice::INPUT_AXES));
+  EXPECT_EQ (used.rotation, Eigen::Matrix3d::Identity ());
+  // Without a reference the model cannot choose, but it can keep the input's axes.
+  model.setReference (Eigen::MatrixXf ());
+  EXPECT_FALSE (model.embed (points, embedding, 1));
+  EXPECT_TRUE (model.embed (points, embedding, 1, nullptr, FrameChoice::INPUT_AXES));
+}
+
+TEST (EmbeddingModel, CloudsWithoutAFrameStillGetDescriptors)
+{
+  // On a line, a plane or a sphere the principal axes are not unique: still an answer.
+  const SyntheticFigure figure (FigureProportions (), 300, 12);
+  const EmbeddingModel model = principalModel (figure.computePoints (FigurePose ()), 0);
+  Random random (13);
+  Eigen::MatrixXf line (64, 3), plane (256, 3), sphere (512, 3), embedding;
+  for (int i = 0; i < 64; ++i)
+    line.row (i) << float (i), 2.0f * float (i), 0.5f;
+  for (int i = 0; i < 256; ++i)
+    plane.row (i) << float (random.uniform ()), 0.0f, float (random.uniform ());
+  for (int i = 0; i < 512; ++i)
+    sphere.row (i) =
+        Eigen::Vector3d (random.normal (), random.normal (), random.normal ()).normalized ().cast<float> ();
+  for (const Eigen::MatrixXf* cloud : {&line, &plane, &sphere}) {
+    ASSERT_TRUE (model.embed (*cloud, embedding, 1));
+    EXPECT_EQ (embedding.rows (), cloud->rows ());
+    EXPECT_TRUE (embedding.allFinite ());
+  }
 }

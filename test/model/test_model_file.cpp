@@ -308,10 +308,100 @@ TEST_F (ModelFileTest, WrongMagicIsRejected)
 TEST_F (ModelFileTest, NewerVersionIsRejected)
 {
   std::string bytes = bytes_;
-  putU32 (bytes, kVersionAt, 2);
+  putU32 (bytes, kVersionAt, 3);
   fixChecksum (bytes);
   const std::string error = rejection (bytes);
-  EXPECT_NE (std::string::npos, error.find ("model format version 2, this build reads 1")) << error;
+  EXPECT_NE (std::string::npos, error.find ("model format version 3, this build reads 1 and 2")) << error;
+}
+
+namespace {
+
+/** \brief The test's model normalising into the principal frame, with rows reference rows. */
+EmbeddingModel::Ptr
+principalFrameModel (const EmbeddingModel& base, int rows)
+{
+  auto model = std::make_shared<EmbeddingModel> (base);
+  model->setNormalization ({InputNormalization::Mode::PRINCIPAL_FRAME, 0.5f});
+  Random random (19);
+  Eigen::MatrixXf reference = randomCloud (random, rows, 0.0f).leftCols (base.getEmbeddingSize () - 1);
+  reference.conservativeResize (rows, base.getEmbeddingSize ());
+  reference.col (base.getEmbeddingSize () - 1).setOnes ();
+  reference.rowwise ().normalize ();
+  model->setReference (reference);
+  return model;
+}
+
+}  // namespace
+
+TEST_F (ModelFileTest, APrincipalFrameModelKeepsItsReferenceInVersionTwo)
+{
+  const EmbeddingModel::Ptr model = principalFrameModel (*model_, 12);
+  const std::string bytes = serializeModel (*model);
+  EXPECT_EQ (getU32 (bytes, kVersionAt), 2u);
+  EXPECT_EQ (getU32 (bytes_, kVersionAt), 1u);  // without a reference, the version-1 bytes
+  // The reference follows the buffers: its count, then the values row after row.
+  const std::size_t reference_at = buffers_at_ + 4 * model_->getNetwork ().getBuffers ().size ();
+  EXPECT_EQ (getU64 (bytes, reference_at), 12u * 4u);
+  EXPECT_EQ (bytes.size (), reference_at + 8 + 4 * 48 + 4);
+  std::string error;
+  ASSERT_TRUE (saveModel (*model, path_, error)) << error;
+  EXPECT_EQ (bytes, readFile (path_));
+  const EmbeddingModel::Ptr loaded = loadModel (path_, error);
+  ASSERT_NE (nullptr, loaded) << error;
+  expectSameModel (*model, *loaded);
+  EXPECT_TRUE (loaded->getReference ().cwiseEqual (model->getReference ()).all ());
+  EXPECT_EQ (serializeModel (*loaded), bytes);
+
+  for (std::size_t size = 1; size < bytes.size (); ++size)
+    EXPECT_NE (std::string::npos, rejection (bytes.substr (0, size)).find ("truncated")) << "at " << size;
+  for (std::size_t at = reference_at + 8; at < bytes.size () - 4; ++at) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char> (flipped[at] ^ 0x01);
+    EXPECT_NE (std::string::npos, rejection (flipped).find ("checksum")) << at;
+  }
+}
+
+TEST_F (ModelFileTest, AReferenceGoesWithThePrincipalFrameOnly)
+{
+  std::string error;
+  EmbeddingModel::Ptr model = principalFrameModel (*model_, 3);
+  model->setReference (Eigen::MatrixXf ());
+  EXPECT_FALSE (saveModel (*model, path_, error));
+  EXPECT_NE (std::string::npos, error.find ("no reference embeddings")) << error;
+  EXPECT_FALSE (fs::exists (path_));
+
+  model = principalFrameModel (*model_, 3);
+  model->setNormalization ({InputNormalization::Mode::CENTROID_RMS, 0.5f});
+  EXPECT_FALSE (saveModel (*model, path_, error));
+  EXPECT_NE (std::string::npos, error.find ("does not normalise into the principal frame")) << error;
+
+  model = principalFrameModel (*model_, 3);
+  Eigen::MatrixXf reference = model->getReference ();
+  reference (1, 2) = std::numeric_limits<float>::quiet_NaN ();
+  model->setReference (reference);
+  EXPECT_FALSE (saveModel (*model, path_, error));
+  EXPECT_NE (std::string::npos, error.find ("reference value 6 is not finite")) << error;
+
+  model = principalFrameModel (*model_, 3);
+  model->setReference (Eigen::MatrixXf::Ones (2, 6));  // 12 values, but rows of 6, not 4
+  EXPECT_FALSE (saveModel (*model, path_, error));
+  EXPECT_NE (std::string::npos, error.find ("not the embedding size 4")) << error;
+
+  // A version-2 file whose reference is no whole number of rows, or empty.
+  const std::string bytes = serializeModel (*principalFrameModel (*model_, 3));
+  const std::size_t reference_at = buffers_at_ + 4 * model_->getNetwork ().getBuffers ().size ();
+  std::string cut = bytes.substr (0, reference_at);
+  cut += std::string ("\x0b\0\0\0\0\0\0\0", 8) + bytes.substr (reference_at + 8, 44) + std::string (4, '\0');
+  fixChecksum (cut);
+  EXPECT_NE (std::string::npos, rejection (cut).find ("not rows of 4"));
+  std::string empty = bytes.substr (0, reference_at) + std::string (8, '\0') + std::string (4, '\0');
+  fixChecksum (empty);
+  EXPECT_NE (std::string::npos, rejection (empty).find ("without reference embeddings"));
+  // A version-1 file cannot say it normalises into the principal frame.
+  std::string v1 = bytes_;
+  putU32 (v1, kModeAt, 2);
+  fixChecksum (v1);
+  EXPECT_NE (std::string::npos, rejection (v1).find ("no reference embeddings"));
 }
 
 TEST_F (ModelFileTest, ChecksumMismatchIsReported)

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -363,4 +365,46 @@ TEST (TrainerOptions, BadValuesAreRefused)
   EXPECT_NE (TrainerOptions ().describe ().find ("objective sup"), std::string::npos);
   EXPECT_NE (TrainerOptions ().describe ().find ("lr 0.0001, "), std::string::npos);
   EXPECT_NE (TrainerOptions ().describe ().find ("tau 0.3, "), std::string::npos);
+}
+
+TEST_F (TrainerTest, APrincipalFrameRunKeepsTheReferenceOfItsCurrentNetwork)
+{
+  InputNormalization normalization;
+  normalization.mode = InputNormalization::Mode::PRINCIPAL_FRAME;
+  Trainer trainer (options_, test::smallNetwork (), normalization);
+  std::string error;
+  ASSERT_TRUE (trainer.setShapes (shapes (), error)) << error;
+  // All 400 points of each of the 4 shapes (fewer than reference_shapes and reference_points).
+  const Eigen::MatrixXf first = trainer.getModel ().getReference ();
+  ASSERT_EQ (first.rows (), 4 * 400);
+  ASSERT_EQ (first.cols (), trainer.getModel ().getEmbeddingSize ());
+  LossValues values;
+  ASSERT_TRUE (trainer.step (values, error)) << error;
+  EXPECT_FALSE (trainer.getModel ().getReference ().isApprox (first));
+  // The model embeds a turned cloud as it is, and saves and loads with its reference.
+  Eigen::MatrixXf embedding;
+  const Eigen::MatrixXf cloud = figure_.computePoints (FigurePose::randomPose (9));
+  EXPECT_TRUE (trainer.getModel ().embed (cloud, embedding, 2));
+  EXPECT_NE (nullptr, deserializeModel (serializeModel (trainer.getModel ()), error)) << error;
+
+  TrainerOptions rotating = options_;
+  rotating.augmentation.rotation = 1.0;
+  Trainer refused (rotating, test::smallNetwork (), normalization);
+  EXPECT_FALSE (refused.setShapes (shapes (), error));
+  EXPECT_NE (std::string::npos, error.find ("rotation augmentation has no effect")) << error;
+}
+
+TEST_F (TrainerTest, ShapesAreOrientedLikeTheFirst)
+{
+  std::vector<TrainingShape> list = shapes (), turned = shapes ();
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd (2.5, Eigen::Vector3d (1, -2, 0.5).normalized ()).toRotationMatrix ();
+  for (auto& point : turned[2].vertices)
+    point.getVector3fMap () = (turn * point.getVector3fMap ().cast<double> ()).cast<float> ();
+  orientTrainingShapes (list);
+  orientTrainingShapes (turned);
+  EXPECT_EQ (list[0].orientation, Eigen::Matrix3d::Identity ());
+  // Another pose stands nearly as the first; a turned copy of it is turned back as well.
+  EXPECT_LT (Eigen::AngleAxisd (list[2].orientation).angle (), 0.6);
+  EXPECT_LT ((turned[2].orientation * turn - list[2].orientation).norm (), 1e-6);
+  EXPECT_NEAR (turned[2].orientation.determinant (), 1.0, 1e-9);
 }

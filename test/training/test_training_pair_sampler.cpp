@@ -1,4 +1,5 @@
 #include <pcl/symmatch/data/dataset.h>
+#include <pcl/symmatch/data/synthetic_figure.h>
 #include <pcl/symmatch/training/training_pair_sampler.h>
 
 #include "common/random.h"
@@ -6,6 +7,8 @@
 #include "support/test_meshes.h"
 
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <cstdlib>
@@ -416,3 +419,29 @@ TEST (RealData, FaustRemeshedPairHasSaneGroundTruth)
 }
 
 }  // namespace
+
+TEST (TrainingPairSampler, TheFrameOfTheShapesOrientationIsTheOneTrainedOn)
+{
+  // A figure standing as the library frame has it, turned by a known rotation: of the
+  // principal frame's turns, the one the orientation names brings it back to standing.
+  const SyntheticFigure figure (FigureProportions (), 500, 3);
+  const Eigen::MatrixXf upright = figure.computePoints (FigurePose ());
+  InputNormalization normalization;
+  normalization.mode = InputNormalization::Mode::PRINCIPAL_FRAME;
+  normalization.target_rms = 1.0f;
+  for (const double angle : {0.0, 1.0, 2.0, 3.0}) {
+    const Eigen::Matrix3d turn =
+        Eigen::AngleAxisd (angle, Eigen::Vector3d (0.3, 1.0, -0.2).normalized ()).toRotationMatrix ();
+    const Eigen::MatrixXf turned = (upright.cast<double> () * turn.transpose ()).cast<float> ();
+    Eigen::MatrixXf input;
+    ASSERT_TRUE (orientedInput (turned, normalization, turn.transpose (), input));
+    // Each coordinate of the input follows the upright figure's own (centred, scaled).
+    const Eigen::MatrixXf centred = upright.rowwise () - upright.colwise ().mean ();
+    for (int c = 0; c < 3; ++c) {
+      const float correlation = input.col (c).normalized ().dot (centred.col (c).normalized ());
+      EXPECT_GT (correlation, 0.9f) << "angle " << angle << ", axis " << c;
+    }
+  }
+  Eigen::MatrixXf input;
+  EXPECT_FALSE (orientedInput (Eigen::MatrixXf::Ones (5, 3), normalization, Eigen::Matrix3d::Identity (), input));
+}

@@ -87,6 +87,13 @@ public:
     threads_ = threads;
   }
 
+  /** \brief How both clouds are turned (EmbeddingEstimation::setFrameChoice). */
+  void
+  setFrameChoice (FrameChoice choice)
+  {
+    frame_choice_ = choice;
+  }
+
   /** \brief Embeds both clouds and matches them. Returns false (PCL_ERROR) without a model,
    * without both clouds, or when a cloud has no finite point.
    */
@@ -111,6 +118,7 @@ private:
   bool reciprocal_ = false;
   float max_distance_ = std::numeric_limits<float>::max ();
   unsigned int threads_ = 0;
+  FrameChoice frame_choice_ = FrameChoice::CHOOSE;
   // Shared with the search of the last compute, so handing them over needs no copy.
   typename Descriptors::Ptr source_descriptors_ = std::make_shared<Descriptors> (),
                             target_descriptors_ = std::make_shared<Descriptors> ();

@@ -95,6 +95,22 @@ public:
     return threads_;
   }
 
+  /** \brief How a model that normalises into the principal frame turns the cloud (default
+   * FrameChoice::CHOOSE: the cloud may stand any way). FrameChoice::INPUT_AXES keeps the
+   * cloud's own axes, for data already standing as the model's training shapes stood; the
+   * other models always keep them.
+   */
+  void
+  setFrameChoice (FrameChoice choice)
+  {
+    frame_choice_ = choice;
+  }
+  FrameChoice
+  getFrameChoice () const
+  {
+    return frame_choice_;
+  }
+
 protected:
   using Feature<PointInT, PointOutT>::feature_name_;
   using Feature<PointInT, PointOutT>::getClassName;
@@ -118,6 +134,7 @@ private:
 
   EmbeddingModel::ConstPtr model_;
   unsigned int threads_ = 1;
+  FrameChoice frame_choice_ = FrameChoice::CHOOSE;
 };
 
 }  // namespace symmatch

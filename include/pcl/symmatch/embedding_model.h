@@ -10,8 +10,33 @@
 namespace pcl {
 namespace symmatch {
 
-/** \brief A trained embedding: the network in single precision and the input normalisation
- * it was trained with. Inference is const and may run from several threads at once.
+/** \brief Points of a cloud whose embeddings choose its frame (EmbeddingModel::embed). */
+constexpr int frame_choice_points = 128;
+/** \brief When the second best frame scores within this factor of the best, the two are
+ * scored again on frame_choice_recount points (EmbeddingModel::embed).
+ */
+constexpr float frame_choice_margin = 1.5f;
+constexpr int frame_choice_recount = 512;
+
+/** \brief How a model that normalises into the principal frame turns a cloud.
+ * \ingroup symmatch
+ */
+enum class FrameChoice
+{
+  /** of the principal frame's turns, the one whose embeddings lie nearest to the reference:
+   * a cloud in any rotation */
+  CHOOSE,
+  /** the cloud's own axes, centred and scaled as in the principal frame: for clouds already
+   * standing as the model's first training shape stood (for the FAUST models: y up, x
+   * left/right, facing +z), when the principal axes are not to be trusted (a flat or
+   * partial cloud) or the choice's cost is not to be paid */
+  INPUT_AXES
+};
+
+/** \brief A trained embedding: the network in single precision, the input normalisation it
+ * was trained with and, for a model that normalises into the principal frame, the reference
+ * embeddings its frames are chosen by. Inference is const and may run from several threads
+ * at once.
  * \ingroup symmatch
  */
 class EmbeddingModel
@@ -54,19 +79,48 @@ public:
     return network_.getConfig ().embedding_size;
   }
 
-  /** \brief Normalises one cloud (n x 3, any position and scale) and embeds it: n x k rows
-   * of unit length. Returns false (PCL_ERROR) on an empty, degenerate or non-finite cloud.
+  /** \brief The embeddings (r x k, rows of unit length) of points of training shapes in
+   * their own frames, which a PRINCIPAL_FRAME model compares each candidate frame of a cloud
+   * with (frameScore); empty for the other normalisations.
+   */
+  const Eigen::MatrixXf&
+  getReference () const
+  {
+    return reference_;
+  }
+  void
+  setReference (const Eigen::MatrixXf& reference)
+  {
+    reference_ = reference;
+  }
+
+  /** \brief How far embeddings (m x k) lie from the reference: the mean over their rows of
+   * the squared distance to the nearest reference row. A frame the network knows from
+   * training gives embeddings where training shapes have theirs; a turned or upside-down one
+   * does not.
+   */
+  float
+  frameScore (const Eigen::MatrixXf& embeddings) const;
+
+  /** \brief Normalises one cloud (n x 3, any position, scale and, for PRINCIPAL_FRAME, any
+   * rotation) and embeds it: n x k rows of unit length. For PRINCIPAL_FRAME the candidates of
+   * the normalisation are each tried on frame_choice_points of the points (drawn by a fixed
+   * seed, so a cloud always gets the same frame) and the one of least frameScore is kept;
+   * when the runner-up is within frame_choice_margin of it, the two are scored again on
+   * frame_choice_recount points, so that a close call costs more points but only then.
+   * With FrameChoice::INPUT_AXES the cloud keeps its own axes instead (the other
+   * normalisations always do). Writes the transform used to transform when given. Returns
+   * false (PCL_ERROR) on an empty, degenerate or non-finite cloud, or a PRINCIPAL_FRAME model
+   * without a reference.
    */
   bool
-  embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding, int threads = 1) const
-  {
-    Eigen::MatrixXf normalized;
-    return normalization_.apply (points, normalized) && network_.embed (normalized, embedding, threads);
-  }
+  embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding, int threads = 1,
+         InputTransform* transform = nullptr, FrameChoice choice = FrameChoice::CHOOSE) const;
 
 private:
   PointNet<float> network_;
   InputNormalization normalization_;
+  Eigen::MatrixXf reference_;
 };
 
 }  // namespace symmatch

@@ -13,6 +13,11 @@ namespace symmatch {
  * cloud's descriptors. The reflection keeps the point order, so the match is an index of the
  * cloud itself: the index of the point symmetric to it. The installed model for this task is
  * getDefaultSymmetryModelPath () (pcl/symmatch/default_model.h), trained with mirror images.
+ *
+ * With a model that normalises into the principal frame, the axis does not matter: every
+ * reflection is any other one turned, and the model turns each cloud into its own frame, so
+ * the shape's symmetry is found in whatever frame the cloud is. getSymmetryPlane then tells
+ * which plane it is.
  * \ingroup symmatch
  */
 template <typename PointT, typename DescriptorT = pcl::SymmatchSignature20>
@@ -55,6 +60,22 @@ public:
     matcher_.setNumberOfThreads (threads);
   }
 
+  /** \brief How the cloud and its mirror image are turned (EmbeddingEstimation::setFrameChoice). */
+  void
+  setFrameChoice (FrameChoice choice)
+  {
+    matcher_.setFrameChoice (choice);
+  }
+
+  /** \brief The symmetry plane of the last compute's map (fitSymmetryPlane): (n, d), n a unit
+   * normal, n.p + d = 0 on the plane; zero when the map joins no two distinct points.
+   */
+  const Eigen::Vector4f&
+  getSymmetryPlane () const
+  {
+    return plane_;
+  }
+
   /** \brief Correspondences (index_query: a point, index_match: its symmetric point) and the
    * same as a map with one entry per point (-1 for non-finite points). Returns false
    * (PCL_ERROR) without a model or cloud, or when the cloud has no finite point.
@@ -66,6 +87,7 @@ private:
   EmbeddingCorrespondenceEstimation<PointT, DescriptorT> matcher_;
   typename PointCloud::ConstPtr cloud_;
   int axis_ = 0;
+  Eigen::Vector4f plane_ = Eigen::Vector4f::Zero ();
 };
 
 }  // namespace symmatch

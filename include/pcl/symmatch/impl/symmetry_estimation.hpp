@@ -27,6 +27,7 @@ SymmetryEstimation<PointT, DescriptorT>::compute (pcl::Correspondences& correspo
 {
   correspondences.clear ();
   self_map.clear ();
+  plane_.setZero ();
   if (!cloud_) {
     PCL_ERROR ("[pcl::symmatch::SymmetryEstimation::compute] no input cloud\n");
     return false;
@@ -41,6 +42,8 @@ SymmetryEstimation<PointT, DescriptorT>::compute (pcl::Correspondences& correspo
   if (!matcher_.compute (correspondences))
     return false;
   self_map = toIndexMap (correspondences, cloud_->size ());
+  if (!fitSymmetryPlane (*cloud_, self_map, plane_))
+    plane_.setZero ();
   return true;
 }
 

@@ -15,6 +15,12 @@
 namespace pcl {
 namespace symmatch {
 
+/** \brief Training shapes whose embeddings make a model's reference (Trainer), and points of
+ * each: a reference dense enough that a point of the right frame finds its part near.
+ */
+constexpr std::size_t reference_shapes = 8;
+constexpr int reference_points = 512;
+
 /** \brief Everything that decides a training run's result. The defaults are the paper's:
  * Adam at 1e-4, 8 pairs of 3000 points a step, tau 0.3, the objective's gamma.
  * \ingroup symmatch
@@ -169,6 +175,14 @@ public:
 private:
   bool
   needsSymmetry () const;
+
+  /** \brief For a model that normalises into the principal frame: its reference embeddings
+   * from the current network, of reference_points points (by a fixed draw, not the run's
+   * streams) of each of up to reference_shapes training shapes spread over the list, each
+   * embedded as a cloud of its own in its orientation's frame (orientedInput).
+   */
+  void
+  updateReference ();
 
   TrainerOptions options_;
   EmbeddingModel model_;

@@ -10,10 +10,20 @@
 namespace pcl {
 namespace symmatch {
 
+/** \brief points (n x 3) normalised as the model's input in the frame a training shape of
+ * that orientation has: of normalization's candidates, the one whose rotation is nearest to
+ * orientation (the largest trace of their product), for training knows how its shapes stand
+ * where a model at inference chooses by its reference embeddings. False as
+ * InputNormalization::candidates.
+ */
+bool
+orientedInput (const Eigen::MatrixXf& points, const InputNormalization& normalization,
+               const Eigen::Matrix3d& orientation, Eigen::MatrixXf& out);
+
 /** \brief One training pair from two shapes of one dataset: points points subsampled from each
  * (independently, with augmentation.subsampling), augmented, and normalised with normalization
- * (each cloud on its own, as the model's input), with the ground truth among the sampled
- * points:
+ * (each cloud on its own, as the model's input, by orientedInput with its shape's orientation), with the ground truth
+ * among the sampled points:
  *  - map_xy[k] = the sampled point of y nearest (3D, on y's clean vertices) to
  *    correspondingVertex (x, y, sx[k]), sx[k] being the vertex sampled as point k of x;
  *  - sym_x[k] = the sampled point of x nearest to x.symmetric_vertex[sx[k]] (sym_y likewise)

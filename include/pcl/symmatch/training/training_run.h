@@ -23,10 +23,10 @@ namespace symmatch {
 constexpr float kTrainingTargetRms = 0.3229708f;
 
 /** \brief The input normalisation of the models training writes: centroid and RMS radius,
- * scaled to kTrainingTargetRms.
+ * scaled to kTrainingTargetRms, and with Mode::PRINCIPAL_FRAME the principal frame.
  */
 InputNormalization
-trainingNormalization ();
+trainingNormalization (InputNormalization::Mode mode = InputNormalization::Mode::CENTROID_RMS);
 
 /** \brief How a training run is driven: its length, when it validates and checkpoints, and
  * where it writes.

@@ -42,6 +42,11 @@ struct TrainingShape
    * batch's preparation a few percent of a training step.
    */
   std::vector<int> neighbours;
+  /** \brief The rotation that turns the shape to the way the dataset's first training shape
+   * stands (orientTrainingShapes; the identity until then). A model that normalises into the
+   * principal frame trains on the frame of this orientation (orientedInput).
+   */
+  Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity ();
 };
 
 /** \brief Fills out from shape: row_of_vertex by a kd-tree over the row vertices (the identity
@@ -53,6 +58,14 @@ struct TrainingShape
  */
 bool
 makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& error);
+
+/** \brief Sets every shape's orientation to the proper rotation that best turns its row
+ * vertices, centred, onto those of shapes[0] (least squares, Kabsch), shapes[0]'s being the
+ * identity: the shapes of a dataset then stand alike whatever frames their files are in.
+ * Shapes with another row count than shapes[0] keep theirs.
+ */
+void
+orientTrainingShapes (std::vector<TrainingShape>& shapes);
 
 /** \brief The vertex of b corresponding to vertex v of a (two training shapes of one dataset;
  * v must be a vertex of a).
