@@ -19,7 +19,7 @@ set(SYMMATCH_TEST_SUITES
   io/test_shape_io io/test_pcd io/test_ply io/test_obj_off io/test_index_map
   geometry/test_geodesic_distance geometry/test_laplace_beltrami
   matching/test_nearest_rows matching/test_zoomout
-  data/test_dataset data/test_synthetic_figure
+  data/test_dataset data/test_surface_sampling data/test_synthetic_figure
   visualization/test_svg_plot visualization/test_correspondence_colors
   evaluation/test_geodesic_error evaluation/test_map_error evaluation/test_evaluation
   training/test_augmentation training/test_training_shape training/test_training_pair_sampler

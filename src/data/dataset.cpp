@@ -3,6 +3,9 @@
 #include <pcl/symmatch/data/dataset.h>
 #include <pcl/symmatch/shape_io.h>
 
+#include <pcl/common/point_tests.h>
+#include <pcl/kdtree/kdtree_flann.h>
+
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -261,6 +264,54 @@ symmetryPairs (const DatasetShape& shape)
   for (std::size_t i = 0; i < shape.rows.size (); ++i)
     pairs.emplace_back (shape.rows[i], shape.symmetry_rows[i]);
   return pairs;
+}
+
+std::vector<int>
+rowOfVertex (const DatasetShape& shape)
+{
+  const int n = int (shape.vertices.size ());
+  if (shape.rows.empty () ||
+      std::any_of (shape.rows.begin (), shape.rows.end (), [n] (int vertex) { return vertex < 0 || vertex >= n; }))
+    return {};
+  for (const auto& point : shape.vertices)
+    if (!pcl::isFinite (point))
+      return {};
+  // Several rows may name one vertex (many-to-one maps): a vertex takes the lowest of them,
+  // and the tree holds each row vertex once, in the order of its lowest row, so that the
+  // lowest tree index among equally near ones is the lowest row.
+  std::vector<int> first_row (std::size_t (n), -1);
+  std::vector<int> tree_rows;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr row_points (new pcl::PointCloud<pcl::PointXYZ>);
+  for (int i = 0; i < int (shape.rows.size ()); ++i)
+    if (first_row[shape.rows[i]] < 0) {
+      first_row[shape.rows[i]] = i;
+      tree_rows.push_back (i);
+      row_points->push_back (shape.vertices[shape.rows[i]]);
+    }
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud (row_points);
+
+  std::vector<int> row_of_vertex (static_cast<std::size_t> (n));
+  const int tree_size = int (tree_rows.size ());
+  std::vector<int> found;
+  std::vector<float> squared;
+  for (int v = 0; v < n; ++v) {
+    if (first_row[v] >= 0) {
+      row_of_vertex[v] = first_row[v];
+      continue;
+    }
+    // Grow k until the farthest found is farther than the nearest, so every tie is seen.
+    for (int k = std::min (4, tree_size);; k = std::min (2 * k, tree_size)) {
+      tree.nearestKSearch (shape.vertices[v], k, found, squared);
+      if (squared.back () > squared.front () || k == tree_size)
+        break;
+    }
+    int best = found.front ();
+    for (std::size_t f = 1; f < found.size () && squared[f] == squared.front (); ++f)
+      best = std::min (best, found[f]);
+    row_of_vertex[v] = tree_rows[best];
+  }
+  return row_of_vertex;
 }
 
 std::vector<std::pair<std::size_t, std::size_t>>

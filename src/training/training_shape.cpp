@@ -56,41 +56,7 @@ makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& e
     }
   }
 
-  // Several rows may name one vertex (many-to-one maps): a vertex takes the lowest of them,
-  // and the tree holds each row vertex once, in the order of its lowest row, so that the
-  // lowest tree index among equally near ones is the lowest row.
-  std::vector<int> first_row (std::size_t (n), -1);
-  std::vector<int> tree_rows;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr row_points (new pcl::PointCloud<pcl::PointXYZ>);
-  for (int i = 0; i < int (shape.rows.size ()); ++i)
-    if (first_row[shape.rows[i]] < 0) {
-      first_row[shape.rows[i]] = i;
-      tree_rows.push_back (i);
-      row_points->push_back (shape.vertices[shape.rows[i]]);
-    }
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud (row_points);
-
-  std::vector<int> row_of_vertex (static_cast<std::size_t> (n));
-  const int tree_size = int (tree_rows.size ());
-  std::vector<int> found;
-  std::vector<float> squared;
-  for (int v = 0; v < n; ++v) {
-    if (first_row[v] >= 0) {
-      row_of_vertex[v] = first_row[v];
-      continue;
-    }
-    // Grow k until the farthest found is farther than the nearest, so every tie is seen.
-    for (int k = std::min (4, tree_size);; k = std::min (2 * k, tree_size)) {
-      tree.nearestKSearch (shape.vertices[v], k, found, squared);
-      if (squared.back () > squared.front () || k == tree_size)
-        break;
-    }
-    int best = found.front ();
-    for (std::size_t f = 1; f < found.size () && squared[f] == squared.front (); ++f)
-      best = std::min (best, found[f]);
-    row_of_vertex[v] = tree_rows[best];
-  }
+  std::vector<int> row_of_vertex = rowOfVertex (shape);
 
   // Each vertex's nearest other vertices, asked for one more than kept since the vertex
   // itself (or a coincident one) is among the found; sorted again so ties go to the lower index.
@@ -99,7 +65,8 @@ makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& e
   pcl::PointCloud<pcl::PointXYZ>::Ptr vertices (new pcl::PointCloud<pcl::PointXYZ> (shape.vertices));
   pcl::KdTreeFLANN<pcl::PointXYZ> vertex_tree;
   vertex_tree.setInputCloud (vertices);
-  std::vector<int> order;
+  std::vector<int> found, order;
+  std::vector<float> squared;
   for (int v = 0; v < n; ++v) {
     vertex_tree.nearestKSearch (shape.vertices[v], asked, found, squared);
     order.resize (found.size ());

@@ -247,6 +247,28 @@ TEST (DatasetNoise, DeterministicWithTheRequestedSigma)
   EXPECT_FLOAT_EQ (a[0].x - clean[0].x, float (0.01 * Random (noiseSeed (7, 3)).normal ()));
 }
 
+TEST (RowOfVertex, OwnRowsThenTheNearestRowVertex)
+{
+  // Five vertices on a line, rows naming 3, 1 and again 3: a row vertex takes its lowest row,
+  // another vertex the row of the nearest row vertex, a tie the lower row.
+  DatasetShape shape;
+  for (float x : {0.0f, 1.0f, 2.0f, 3.0f, 3.4f})
+    shape.vertices.push_back (pcl::PointXYZ (x, 0.0f, 0.0f));
+  shape.rows = {3, 1, 3};
+  EXPECT_EQ (rowOfVertex (shape), (std::vector<int>{1, 1, 0, 0, 0}));
+  shape.rows = {1, 3};
+  EXPECT_EQ (rowOfVertex (shape), (std::vector<int>{0, 0, 0, 1, 1}));  // vertex 2 is as near to both
+
+  // Nothing to give: no rows, a row naming no vertex, a vertex that is not finite.
+  shape.rows.clear ();
+  EXPECT_TRUE (rowOfVertex (shape).empty ());
+  shape.rows = {5};
+  EXPECT_TRUE (rowOfVertex (shape).empty ());
+  shape.rows = {0};
+  shape.vertices[2].y = std::nanf ("");
+  EXPECT_TRUE (rowOfVertex (shape).empty ());
+}
+
 #define SKIP_WITHOUT(dataset)                                                                                          \
   const std::string root = benchmarkData (dataset);                                                                    \
   if (root.empty ())                                                                                                   \

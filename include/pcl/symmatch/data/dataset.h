@@ -104,6 +104,16 @@ groundTruthPairs (const DatasetShape& a, const DatasetShape& b);
 std::vector<std::pair<int, int>>
 symmetryPairs (const DatasetShape& shape);
 
+/** \brief Per vertex of shape, the ground-truth row whose vertex is nearest to it (3D): its
+ * own row when it is a row vertex (the lowest of them when several rows name it), ties to
+ * the lowest row; so that any vertex, not only a row vertex, has a partner on every other
+ * shape of the dataset (rows[row]) and, with symmetry, on the shape itself
+ * (symmetry_rows[row]). The identity for same-order data. Empty when the shape has no rows,
+ * a row names no vertex or a vertex is not finite.
+ */
+std::vector<int>
+rowOfVertex (const DatasetShape& shape);
+
 /** \brief The evaluation pairs: every ordered pair (i, j), i != j, of test shapes, as
  * positions in dataset.shapes, in ascending order of (i, j).
  */
