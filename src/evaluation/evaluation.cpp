@@ -1,7 +1,10 @@
+#include "common/random.h"
 #include <pcl/symmatch/evaluation/evaluation.h>
 #include <pcl/symmatch/geometry/laplace_beltrami.h>
 #include <pcl/symmatch/geometry/reflection.h>
 #include <pcl/symmatch/matching/nearest_rows.h>
+
+#include <Eigen/Geometry>
 
 #include <omp.h>
 
@@ -26,13 +29,14 @@ using Clock = std::chrono::steady_clock;
 constexpr int curve_steps = 100;
 constexpr double curve_end = 0.25;
 
-/** \brief One shape as the methods see it (input, possibly noisy) and as the measure sees it
- * (the clean mesh and its ground-truth rows).
+/** \brief One shape as the methods see it (its input, perturbed as asked) and as the
+ * measure sees it (the clean mesh and its ground-truth rows).
  */
 struct Shape
 {
   DatasetShape mesh;
-  Cloud::Ptr input;
+  EvaluationInput input;
+  Cloud::Ptr cloud;   // input.points, as the methods take them
   double unit = 1.0;  // sqrt (surface area) of the clean mesh
   LaplacianBasis basis;
 };
@@ -41,6 +45,54 @@ double
 secondsSince (Clock::time_point start)
 {
   return std::chrono::duration<double> (Clock::now () - start).count ();
+}
+
+/** \brief A uniform direction: z uniform in [-1, 1], the azimuth in [0, 2 pi). */
+Eigen::Vector3d
+uniformDirection (Random& random)
+{
+  const double z = random.uniform (-1.0, 1.0), azimuth = random.uniform (0.0, 2.0 * M_PI);
+  const double planar = std::sqrt (std::max (0.0, 1.0 - z * z));
+  return {planar * std::cos (azimuth), planar * std::sin (azimuth), z};
+}
+
+/** \brief A rotation of kind (not NONE) drawn from random: for SO3 Shoemake's uniformly
+ * random unit quaternion, which is never a reflection.
+ */
+Eigen::Matrix3d
+randomRotation (InputRotation kind, Random& random)
+{
+  if (kind == InputRotation::YAW)
+    return Eigen::AngleAxisd (random.uniform (0.0, 2.0 * M_PI), Eigen::Vector3d::UnitY ()).toRotationMatrix ();
+  const double u = random.uniform (), first = random.uniform (0.0, 2.0 * M_PI),
+               second = random.uniform (0.0, 2.0 * M_PI);
+  const Eigen::Quaterniond q (std::sqrt (u) * std::cos (second), std::sqrt (1.0 - u) * std::sin (first),
+                              std::sqrt (1.0 - u) * std::cos (first), std::sqrt (u) * std::sin (second));
+  return q.normalized ().toRotationMatrix ();
+}
+
+/** \brief Turns points through their centroid and moves them, as makeEvaluationInput says;
+ * input gets the motion.
+ */
+void
+moveInput (InputRotation kind, Random& random, EvaluationInput& input)
+{
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero ();
+  for (const pcl::PointXYZ& point : input.points)
+    centroid += point.getVector3fMap ().cast<double> ();
+  centroid /= double (input.points.size ());
+  double second_moment = 0.0;
+  for (const pcl::PointXYZ& point : input.points)
+    second_moment += (point.getVector3fMap ().cast<double> () - centroid).squaredNorm ();
+  const double rms_radius = std::sqrt (second_moment / double (input.points.size ()));
+  const Eigen::Matrix3d rotation = randomRotation (kind, random);
+  const Eigen::Vector3d direction = uniformDirection (random);
+  const Eigen::Vector3d shift = random.uniform (0.0, 2.0 * rms_radius) * direction;
+  const Eigen::Vector3d translation = centroid - rotation * centroid + shift;
+  for (pcl::PointXYZ& point : input.points)
+    point.getVector3fMap () = (rotation * point.getVector3fMap ().cast<double> () + translation).cast<float> ();
+  input.rotation = rotation.cast<float> ();
+  input.translation = translation.cast<float> ();
 }
 
 /** \brief Loads the plan's shapes and makes their inputs. */
@@ -57,9 +109,11 @@ loadShapes (const DatasetDescription& dataset, const EvaluationPlan& plan, const
       error = "shape " + shape.mesh.name + " has no symmetry rows";
       return false;
     }
-    shape.input = std::make_shared<Cloud> (shape.mesh.vertices);
-    if (options.noisy)
-      addGaussianNoise (*shape.input, faustNoiseSigma (*shape.input), noiseSeed (options.noise_seed, plan.shapes[i]));
+    if (!makeEvaluationInput (shape.mesh, plan.shapes[i], options, shape.input, error)) {
+      error = "shape " + shape.mesh.name + ": " + error;
+      return false;
+    }
+    shape.cloud = std::make_shared<Cloud> (shape.input.points);
     shape.unit = std::sqrt (surfaceArea (shape.mesh.vertices, shape.mesh.triangles));
   }
   return true;
@@ -71,13 +125,33 @@ describeShape (DescriptorMethod method, const Shape& shape, bool mirror, const D
                Eigen::MatrixXf& rows, std::string& error)
 {
   if (!mirror)
-    return describePoints (method, shape.input, shape.unit, options, rows, error);
+    return describePoints (method, shape.cloud, shape.unit, options, rows, error);
   const auto reflected = std::make_shared<Cloud> ();
-  if (!reflectThroughCentroid (*shape.input, 0, *reflected)) {
+  if (!reflectThroughCentroid (*shape.cloud, 0, *reflected)) {
     error = "the cloud has no finite point";
     return false;
   }
   return describePoints (method, reflected, shape.unit, options, rows, error);
+}
+
+/** \brief The errors of map (from source's input points to target's) at source's measured
+ * points, against the target's truth_rows: the predicted points as the vertices they stand
+ * for, the truth of each measured point that of its row.
+ */
+bool
+measurePair (const GeodesicError& measure, const std::vector<int>& map, const EvaluationInput& source,
+             const EvaluationInput& target, const std::vector<int>& truth_rows, std::vector<float>& errors,
+             std::string& error)
+{
+  // A point of the map outside the target stays so (-1), for the measure to refuse.
+  std::vector<int> predicted (map.size (), -1);
+  for (std::size_t i = 0; i < map.size (); ++i)
+    if (map[i] >= 0 && std::size_t (map[i]) < target.vertex.size ())
+      predicted[i] = target.vertex[map[i]];
+  std::vector<int> truth (source.measured_rows.size ());
+  for (std::size_t i = 0; i < truth.size (); ++i)
+    truth[i] = truth_rows[source.measured_rows[i]];
+  return pairErrors (measure, predicted, source.measured, truth, errors, error);
 }
 
 /** \brief printf's text of format and its arguments. */
@@ -102,6 +176,99 @@ std::string
 evaluationTaskName (EvaluationTask task)
 {
   return task == EvaluationTask::SYMMETRY ? "symmetry" : "match";
+}
+
+std::string
+inputRotationName (InputRotation rotation)
+{
+  return rotation == InputRotation::YAW ? "yaw" : rotation == InputRotation::SO3 ? "so3" : "none";
+}
+
+bool
+parseInputRotation (const std::string& name, InputRotation& rotation)
+{
+  for (InputRotation kind : {InputRotation::NONE, InputRotation::YAW, InputRotation::SO3})
+    if (name == inputRotationName (kind)) {
+      rotation = kind;
+      return true;
+    }
+  return false;
+}
+
+bool
+checkPerturbation (const EvaluationOptions& options, std::string& error)
+{
+  if (options.density.uneven && options.resample == 0)
+    error = "an uneven density needs resampled inputs";
+  else if (options.resample > max_evaluation_samples)
+    error = "resampling to " + std::to_string (options.resample) + " points is beyond the " +
+            std::to_string (max_evaluation_samples) + " an evaluation takes";
+  else if (!(options.density.ratio >= 1.0) || !std::isfinite (options.density.ratio))
+    error = "the density ratio must be a finite number of at least 1";
+  else
+    return true;
+  return false;
+}
+
+std::string
+perturbationLabel (const EvaluationOptions& options)
+{
+  std::string label;
+  if (options.rotation != InputRotation::NONE)
+    label += " " + inputRotationName (options.rotation);
+  if (options.resample > 0)
+    label += " resample " + std::to_string (options.resample) + (options.density.uneven ? " uneven" : "");
+  if (!label.empty () && options.motion_seed != 0)
+    label += " seed " + std::to_string (options.motion_seed);
+  return label;
+}
+
+bool
+makeEvaluationInput (const DatasetShape& shape, std::size_t shape_index, const EvaluationOptions& options,
+                     EvaluationInput& input, std::string& error)
+{
+  if (!checkPerturbation (options, error))
+    return false;
+  // One stream each for the samples and the motion, so that either stays the same whatever
+  // the other options are.
+  Random shape_random (motionSeed (options.motion_seed, shape_index));
+  Random sampling_random (shape_random.next ()), motion_random (shape_random.next ());
+  EvaluationInput out;
+  if (options.resample > 0) {
+    const std::vector<int> row_of_vertex = rowOfVertex (shape);
+    if (row_of_vertex.empty ()) {
+      error = "its rows or vertices give no row to every vertex";
+      return false;
+    }
+    SurfaceSamples samples;
+    if (!sampleSurface (shape.vertices, shape.triangles, options.resample, options.density, sampling_random, samples,
+                        error))
+      return false;
+    out.points = std::move (samples.points);
+    out.vertex = std::move (samples.nearest_vertex);
+    out.measured.resize (out.vertex.size ());
+    std::iota (out.measured.begin (), out.measured.end (), 0);
+    for (int vertex : out.vertex)
+      out.measured_rows.push_back (row_of_vertex[vertex]);
+  }
+  else {
+    out.points = shape.vertices;
+    out.vertex.resize (shape.vertices.size ());
+    std::iota (out.vertex.begin (), out.vertex.end (), 0);
+    out.measured = shape.rows;
+    out.measured_rows.resize (shape.rows.size ());
+    std::iota (out.measured_rows.begin (), out.measured_rows.end (), 0);
+  }
+  if (out.points.empty ()) {
+    error = "no points to give the methods";
+    return false;
+  }
+  if (options.noisy)
+    addGaussianNoise (out.points, faustNoiseSigma (shape.vertices), noiseSeed (options.noise_seed, shape_index));
+  if (options.rotation != InputRotation::NONE)
+    moveInput (options.rotation, motion_random, out);
+  input = std::move (out);
+  return true;
 }
 
 std::vector<std::pair<std::size_t, std::size_t>>
@@ -224,6 +391,8 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
       error = "a pair names no shape of the plan";
       return false;
     }
+  if (!checkPerturbation (options, error))
+    return false;
   const bool symmetry = options.task == EvaluationTask::SYMMETRY;
   const std::vector<EvaluationPair>& jobs = plan.pairs;
   const std::vector<DescriptorMethod>& methods = options.methods;
@@ -257,12 +426,13 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
     }
   }
   if (options.zoomout) {
-    const bool mesh_basis = options.mesh_basis && !options.noisy;
+    // A rigid motion keeps the mesh Laplacian; noisy or resampled inputs are clouds.
+    const bool mesh_basis = options.mesh_basis && !options.noisy && options.resample == 0;
     const std::string stage = std::string (mesh_basis ? "mesh" : "cloud") + " Laplacian bases";
     report (stage, 0, shapes.size ());
     for (std::size_t s = 0; s < shapes.size (); ++s) {
       const Clock::time_point start = Clock::now ();
-      if (!computeShapeBasis (*shapes[s].input, mesh_basis ? shapes[s].mesh.triangles : std::vector<Eigen::Vector3i> (),
+      if (!computeShapeBasis (*shapes[s].cloud, mesh_basis ? shapes[s].mesh.triangles : std::vector<Eigen::Vector3i> (),
                               options.zoomout_options.k_end, shapes[s].basis, error)) {
         error = "shape " + shapes[s].mesh.name + ": " + error;
         return false;
@@ -336,7 +506,7 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
         const bool refined =
             !variants[v].zoomout || zoomOut (source.basis, shapes[t].basis, options.zoomout_options, map, job_error);
         const double job_seconds = secondsSince (job_start);
-        if (!refined || !pairErrors (measure, map, source.mesh.rows, truth_rows, errors, job_error)) {
+        if (!refined || !measurePair (measure, map, source.input, shapes[t].input, truth_rows, errors, job_error)) {
 #pragma omp critical
           if (failure.empty ())
             failure = source.mesh.name + " -> " + target.name + ": " + job_error;

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numeric>
 
 using namespace pcl::symmatch;
@@ -389,4 +390,287 @@ TEST_F (EvaluationTest, ErrorsNameTheCulprit)
   plan.pairs.push_back ({0, 2});
   EXPECT_FALSE (evaluateMatches (poses_, plan, options, result, error));
   EXPECT_EQ (error, "a pair names no shape of the plan");
+}
+
+TEST (Perturbation, NamesLabelsAndChecks)
+{
+  for (InputRotation rotation : {InputRotation::NONE, InputRotation::YAW, InputRotation::SO3}) {
+    InputRotation read = InputRotation::YAW;
+    EXPECT_TRUE (parseInputRotation (inputRotationName (rotation), read) && read == rotation);
+  }
+  InputRotation kept = InputRotation::YAW;
+  EXPECT_FALSE (parseInputRotation ("spin", kept));
+  EXPECT_EQ (kept, InputRotation::YAW);
+
+  EvaluationOptions options;
+  std::string error;
+  options.motion_seed = 3;
+  EXPECT_EQ (perturbationLabel (options), "");  // a seed of nothing perturbs nothing
+  EXPECT_TRUE (checkPerturbation (options, error)) << error;
+  options.rotation = InputRotation::YAW;
+  EXPECT_EQ (perturbationLabel (options), " yaw seed 3");
+  options.motion_seed = 0;
+  options.rotation = InputRotation::SO3;
+  options.resample = 10000;
+  options.density.uneven = true;
+  EXPECT_EQ (perturbationLabel (options), " so3 resample 10000 uneven");
+  EXPECT_TRUE (checkPerturbation (options, error)) << error;
+  options.resample = 0;
+  EXPECT_FALSE (checkPerturbation (options, error));
+  EXPECT_EQ (error, "an uneven density needs resampled inputs");
+  options.resample = max_evaluation_samples + 1;
+  EXPECT_FALSE (checkPerturbation (options, error));
+  EXPECT_NE (error.find ("beyond the 1000000"), std::string::npos) << error;
+}
+
+TEST_F (EvaluationTest, UnperturbedInputsAreTheVerticesAndTheRows)
+{
+  // The defaults give the methods the vertices and measure at the rows, as the benchmark's
+  // protocol says: the errors are those of the maps at the rows, by hand.
+  DatasetShape r8, r9;
+  std::string error;
+  ASSERT_TRUE (loadDatasetShape (remeshed_, 8, r8, error)) << error;
+  ASSERT_TRUE (loadDatasetShape (remeshed_, 9, r9, error)) << error;
+  EvaluationOptions options;
+  options.motion_seed = 5;  // a seed alone perturbs nothing
+  EvaluationInput input;
+  ASSERT_TRUE (makeEvaluationInput (r8, 8, options, input, error)) << error;
+  for (std::size_t v = 0; v < r8.vertices.size (); ++v)
+    ASSERT_EQ (input.points[v].getVector3fMap (), r8.vertices[v].getVector3fMap ());
+  EXPECT_EQ (input.measured, r8.rows);
+  EXPECT_EQ (input.measured_rows.back (), int (r8.rows.size ()) - 1);
+  EXPECT_EQ (input.rotation, Eigen::Matrix3f::Identity ());
+
+  // FPFH, whose map of the symmetric ellipsoids is far from exact.
+  options.methods = {DescriptorMethod::FPFH};
+  options.descriptors.normal_radius = 0.1;
+  const EvaluationResult result = evaluate (remeshed_, options);
+  Eigen::MatrixXf source, target;
+  for (const auto& [shape, rows] : {std::pair (&r8, &source), std::pair (&r9, &target)})
+    ASSERT_TRUE (describePoints (DescriptorMethod::FPFH, std::make_shared<Cloud> (shape->vertices),
+                                 std::sqrt (surfaceArea (shape->vertices, shape->triangles)), options.descriptors,
+                                 *rows, error));
+  std::vector<int> map;
+  nearestRows (source, target, map);
+  GeodesicError measure;
+  ASSERT_TRUE (measure.compute (r9.vertices, r9.triangles, r9.rows, error)) << error;
+  std::vector<float> errors;
+  ASSERT_TRUE (pairErrors (measure, map, r8.rows, r9.rows, errors, error)) << error;
+  EXPECT_GT (meanError (errors), 0.05);
+  EXPECT_EQ (result.variants[0].pair_means[0], meanError (errors));
+  EXPECT_EQ (result.variants[0].pair_medians[0], medianError (errors));
+}
+
+TEST_F (EvaluationTest, RotationsAreProperAndYawKeepsTheUpAxis)
+{
+  DatasetShape shape;
+  std::string error;
+  ASSERT_TRUE (loadDatasetShape (poses_, 8, shape, error)) << error;
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero ();
+  for (const pcl::PointXYZ& point : shape.vertices)
+    centroid += point.getVector3fMap () / float (shape.vertices.size ());
+  EvaluationOptions options;
+  for (InputRotation rotation : {InputRotation::YAW, InputRotation::SO3}) {
+    options.rotation = rotation;
+    std::vector<Eigen::Matrix3f> seen;
+    for (std::size_t index = 0; index < 10; ++index) {
+      EvaluationInput input;
+      ASSERT_TRUE (makeEvaluationInput (shape, index, options, input, error)) << error;
+      const Eigen::Matrix3f& r = input.rotation;
+      EXPECT_NEAR (r.determinant (), 1.0f, 1e-5f);
+      EXPECT_TRUE ((r.transpose () * r).isApprox (Eigen::Matrix3f::Identity (), 1e-5f));
+      if (rotation == InputRotation::YAW)
+        EXPECT_TRUE ((r * Eigen::Vector3f::UnitY ()).isApprox (Eigen::Vector3f::UnitY (), 1e-6f)) << index;
+      for (std::size_t v = 0; v < shape.vertices.size (); ++v)
+        ASSERT_TRUE (input.points[v].getVector3fMap ().isApprox (
+            r * shape.vertices[v].getVector3fMap () + input.translation, 1e-5f));
+      // The centroid moves by at most twice the RMS radius (the ellipsoid's is under 1).
+      EXPECT_LT ((r * centroid + input.translation - centroid).norm (), 2.0f);
+      for (const Eigen::Matrix3f& other : seen)
+        EXPECT_FALSE (other.isApprox (r, 1e-3f)) << index;  // every shape its own rotation
+      seen.push_back (r);
+    }
+  }
+}
+
+TEST_F (EvaluationTest, MotionKeepsFpfhAndShotButNotTheTrivialMap)
+{
+  // FPFH and SHOT are invariant to rigid motions; centred coordinates are not. On 642
+  // vertices with bumps of three sizes, so that the descriptors have something to tell apart.
+  Cloud sphere;
+  Triangles triangles;
+  test::icosphere (3, sphere, triangles);
+  for (pcl::PointXYZ& point : sphere) {
+    const Eigen::Vector3f p = point.getVector3fMap ();
+    const float bumps = 0.5f * std::exp (-6.0f * (p - Eigen::Vector3f (1, 0, 0)).squaredNorm ()) +
+                        0.3f * std::exp (-10.0f * (p - Eigen::Vector3f (0, 0.8f, 0.6f)).squaredNorm ()) +
+                        0.2f * std::exp (-20.0f * (p - Eigen::Vector3f (0, -0.6f, -0.8f)).squaredNorm ());
+    point.getVector3fMap () = (1.0f + bumps) * p;
+  }
+  DatasetDescription poses;
+  std::string error;
+  ASSERT_TRUE (describeDatasetFolder (test::writePoses (directory_.path () + "/fine", sphere, triangles).string (),
+                                      poses, error))
+      << error;
+  EvaluationOptions options;
+  options.methods = {DescriptorMethod::TRIVIAL, DescriptorMethod::FPFH, DescriptorMethod::SHOT};
+  options.threads = options.descriptors.threads = 2;
+  options.descriptors.normal_radius = 0.08;  // the default finds too few of these vertices
+  const EvaluationResult still = evaluate (poses, options);
+  options.rotation = InputRotation::SO3;
+  const EvaluationResult moved = evaluate (poses, options);
+  EXPECT_EQ (still.variants[0].mean, 0.0);
+  EXPECT_GT (moved.variants[0].mean, 0.1);
+  // The two test shapes are one shape a shift apart: FPFH is exact, turned or not (measured
+  // 0 and 0); SHOT's frames, whose signs are ambiguous on a smooth surface, are near (0.042
+  // and 0.034).
+  EXPECT_EQ (still.variants[1].mean, 0.0);
+  EXPECT_LT (moved.variants[1].mean, 0.005);
+  EXPECT_LT (still.variants[2].mean, 0.06);
+  EXPECT_NEAR (moved.variants[2].mean, still.variants[2].mean, 0.015);
+}
+
+TEST_F (EvaluationTest, MotionsAreSeededPerShapeWhateverThePairs)
+{
+  EvaluationOptions options;
+  options.methods = {DescriptorMethod::TRIVIAL};
+  options.rotation = InputRotation::YAW;
+  options.resample = 200;
+  options.motion_seed = 7;
+  const auto pairs = [&] (std::size_t limit) {
+    EvaluationPlan plan;
+    EvaluationResult result;
+    std::string error;
+    EXPECT_TRUE (planEvaluation (poses_, options.task, true, limit, plan, error)) << error;
+    EXPECT_TRUE (evaluateMatches (poses_, plan, options, result, error)) << error;
+    std::map<Pairs::value_type, double> means;
+    for (std::size_t j = 0; j < plan.pairs.size (); ++j)
+      means[{plan.shapes[plan.pairs[j].source], plan.shapes[plan.pairs[j].target]}] = result.variants[0].pair_means[j];
+    return means;
+  };
+  // Three of the training split's pairs, then all 56 of them on two threads: the three agree.
+  const auto few = pairs (3);
+  options.threads = 2;
+  const auto all = pairs (0);
+  ASSERT_EQ (few.size (), 3u);
+  for (const auto& [pair, mean] : few)
+    EXPECT_EQ (all.at (pair), mean) << pair.first << " -> " << pair.second;
+  EXPECT_EQ (pairs (3), few);
+  options.motion_seed = 8;
+  EXPECT_NE (pairs (3), few);
+}
+
+TEST_F (EvaluationTest, ResampledInputsCarryTheTruthOfTheirVertices)
+{
+  DatasetShape shape;
+  std::string error;
+  ASSERT_TRUE (loadDatasetShape (poses_, 8, shape, error)) << error;
+  EvaluationOptions options;
+  options.resample = 1000;
+  options.rotation = InputRotation::SO3;
+  EvaluationInput input;
+  ASSERT_TRUE (makeEvaluationInput (shape, 8, options, input, error)) << error;
+  ASSERT_EQ (input.points.size (), 1000u);
+  EXPECT_EQ (input.measured.size (), 1000u);
+  EXPECT_EQ (input.measured_rows, input.vertex);  // one vertex order: a vertex's row is itself
+  // Unmoved, a sample is near its vertex: within an edge of the 162-vertex ellipsoid.
+  const Eigen::Matrix3f back = input.rotation.transpose ();
+  for (std::size_t s = 0; s < 1000; ++s)
+    ASSERT_LT ((back * (input.points[s].getVector3fMap () - input.translation) -
+                shape.vertices[input.vertex[s]].getVector3fMap ())
+                   .norm (),
+               0.3f);
+
+  // Each sample matched to itself: no error, every sample measured.
+  GeodesicError measure;
+  ASSERT_TRUE (measure.compute (shape.vertices, shape.triangles, shape.rows, error)) << error;
+  std::vector<int> truth;
+  for (int row : input.measured_rows)
+    truth.push_back (shape.rows[row]);
+  std::vector<float> errors;
+  ASSERT_TRUE (pairErrors (measure, input.vertex, input.measured, truth, errors, error)) << error;
+  EXPECT_EQ (errors, std::vector<float> (1000, 0.0f));
+
+  // Between the two test shapes (a shift apart), the trivial map of samples is near, not exact.
+  options.rotation = InputRotation::NONE;
+  options.methods = {DescriptorMethod::TRIVIAL};
+  const EvaluationResult result = evaluate (poses_, options);
+  EXPECT_GT (result.variants[0].mean, 0.0);
+  EXPECT_LT (result.variants[0].mean, 0.05);
+}
+
+TEST_F (EvaluationTest, UnevenSamplesCrowdOneSide)
+{
+  // A density that grows along a direction pulls the samples' centroid that way (on a unit
+  // sphere, by 0.35 for the 10x law; test_surface_sampling measures the law itself).
+  DatasetShape shape;
+  std::string error;
+  ASSERT_TRUE (loadDatasetShape (poses_, 8, shape, error)) << error;
+  Eigen::Vector3f mesh = Eigen::Vector3f::Zero ();
+  for (const pcl::PointXYZ& point : shape.vertices)
+    mesh += point.getVector3fMap () / float (shape.vertices.size ());
+  EvaluationOptions options;
+  options.resample = 4000;
+  const auto shift = [&] (bool uneven) {
+    options.density.uneven = uneven;
+    EvaluationInput input;
+    EXPECT_TRUE (makeEvaluationInput (shape, 8, options, input, error)) << error;
+    Eigen::Vector3f mean = Eigen::Vector3f::Zero ();
+    for (const pcl::PointXYZ& point : input.points)
+      mean += point.getVector3fMap () / float (input.points.size ());
+    return (mean - mesh).norm ();
+  };
+  EXPECT_LT (shift (false), 0.03f);
+  EXPECT_GT (shift (true), 0.15f);
+}
+
+TEST_F (EvaluationTest, SymmetryOfResampledAndMovedInputs)
+{
+  // The mirror image of the samples: the trivial symmetry of the ellipsoid is near, not exact;
+  // refined on the samples' cloud Laplacian. Moved, only the mesh Laplacian is needed. Every
+  // vertex has a row, so that every sample's vertex has its own truth.
+  DatasetDescription dataset;
+  std::string error;
+  ASSERT_TRUE (describeDatasetFolder (
+      test::writeRemeshed (directory_.path (), sphere_, triangles_, 1.0f, true).string (), dataset, error))
+      << error;
+  EvaluationOptions options;
+  options.task = EvaluationTask::SYMMETRY;
+  options.methods = {DescriptorMethod::TRIVIAL};
+  options.resample = 500;
+  options.zoomout = true;
+  options.zoomout_options.k_start = 6;
+  options.zoomout_options.k_end = 16;
+  std::vector<std::string> stages;
+  const auto run = [&] {
+    EvaluationPlan plan;
+    EvaluationResult result;
+    stages.clear ();
+    EXPECT_TRUE (planEvaluation (dataset, options.task, false, 0, plan, error)) << error;
+    EXPECT_TRUE (evaluateMatches (dataset, plan, options, result, error,
+                                  [&] (const std::string& stage, std::size_t done, std::size_t) {
+                                    if (done == 0)
+                                      stages.push_back (stage);
+                                  }))
+        << error;
+    return result;
+  };
+  const EvaluationResult resampled = run ();
+  EXPECT_EQ (stages[1], "cloud Laplacian bases");
+  ASSERT_EQ (resampled.variants.size (), 2u);
+  for (const EvaluationVariant& variant : resampled.variants) {
+    EXPECT_GT (variant.mean, 0.0) << variant.name;
+    EXPECT_LT (variant.mean, 0.05) << variant.name;
+  }
+  options.resample = 0;
+  options.rotation = InputRotation::YAW;
+  const EvaluationResult moved = run ();
+  EXPECT_EQ (stages[1], "mesh Laplacian bases");
+  EXPECT_GT (moved.variants[0].mean, 0.0);  // the mirror is along x, which the turn has moved
+
+  // Uneven without resampling is refused before any work.
+  options.density.uneven = true;
+  EvaluationResult result;
+  EXPECT_FALSE (evaluateMatches (dataset, {{0}, {{0, 0}}}, options, result, error));
+  EXPECT_EQ (error, "an uneven density needs resampled inputs");
 }

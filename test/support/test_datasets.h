@@ -43,16 +43,17 @@ writePoses (const std::filesystem::path& root, const Cloud& sphere, const Triang
 
 /** \brief root/remeshed: ten ellipsoids as remeshed data, rows in corres/ for the vertices
  * with x > 0 only and their x mirrors as symmetry, so that matching and symmetry measure
- * from other vertices; coordinates times scale, as data in another unit.
+ * from other vertices; coordinates times scale, as data in another unit. With every_vertex,
+ * root/remeshed_all: a row for every vertex, so that every point of the surface is near one.
  */
 inline std::filesystem::path
-writeRemeshed (const std::filesystem::path& root, const Cloud& sphere, const Triangles& triangles,
-               float scale = 1.0f)
+writeRemeshed (const std::filesystem::path& root, const Cloud& sphere, const Triangles& triangles, float scale = 1.0f,
+               bool every_vertex = false)
 {
-  const std::filesystem::path folder = root / "remeshed";
+  const std::filesystem::path folder = root / (every_vertex ? "remeshed_all" : "remeshed");
   std::string rows, symmetry;
   for (std::size_t i = 0; i < sphere.size (); ++i) {
-    if (!(sphere[i].x > 1e-4f))
+    if (!every_vertex && !(sphere[i].x > 1e-4f))
       continue;
     std::size_t mirror = 0;
     float best = 1e9f;

@@ -4,6 +4,7 @@
 // curves).
 
 #include <pcl/symmatch/data/dataset.h>
+#include <pcl/symmatch/data/surface_sampling.h>
 #include <pcl/symmatch/eigen_abi.h>
 #include <pcl/symmatch/evaluation/descriptor_methods.h>
 #include <pcl/symmatch/evaluation/geodesic_error.h>
@@ -70,7 +71,31 @@ bool
 planEvaluation (const DatasetDescription& dataset, EvaluationTask task, bool train_split, std::size_t pair_limit,
                 EvaluationPlan& plan, std::string& error);
 
-/** \brief How an evaluation runs: the methods, their options, the refinement, the noise.
+/** \brief How each shape's input is turned before the methods see it (EvaluationOptions::rotation).
+ * \ingroup symmatch
+ */
+enum class InputRotation
+{
+  NONE,  //!< not moved
+  YAW,   //!< about the library frame's up axis y, by an angle uniform in [0, 2 pi)
+  SO3    //!< uniformly over all proper rotations (a uniformly random unit quaternion)
+};
+
+/** \brief "none", "yaw" or "so3". */
+std::string
+inputRotationName (InputRotation rotation);
+
+/** \brief Reads a name of inputRotationName; false (rotation unchanged) for another. */
+bool
+parseInputRotation (const std::string& name, InputRotation& rotation);
+
+/** \brief The most samples a shape's input may be resampled to: the pairs' nearest-row
+ * search costs the square of it.
+ */
+constexpr std::size_t max_evaluation_samples = 1000000;
+
+/** \brief How an evaluation runs: the methods, their options, the refinement, the noise and
+ * the perturbations of the inputs (doc/evaluation.md, "Perturbed inputs").
  * \ingroup symmatch
  */
 struct EvaluationOptions
@@ -92,11 +117,90 @@ struct EvaluationOptions
    */
   bool noisy = false;
   std::uint64_t noise_seed = 0;
+  /** \brief Each shape's input turned through its centroid by a rotation of its own and
+   * moved by a translation of its own (a uniform direction, a length uniform up to twice the
+   * input's RMS radius); errors are still measured on the unmoved meshes.
+   */
+  InputRotation rotation = InputRotation::NONE;
+  /** \brief 0: the inputs are the meshes' vertices. Else each input is this many samples of
+   * its mesh's surface (sampleSurface with density), each standing for the nearest corner of
+   * its triangle, and the errors are measured at every sample of the source. At most
+   * max_evaluation_samples. Resampled inputs are refined on their cloud Laplacian whatever
+   * mesh_basis says.
+   */
+  std::size_t resample = 0;
+  /** \brief How the samples are spread; uneven needs resample. */
+  SurfaceDensity density;
+  /** \brief The base seed of the rotations, translations and samples: shape k draws them from
+   * motionSeed (motion_seed, k), whichever pairs are evaluated.
+   */
+  std::uint64_t motion_seed = 0;
   /** \brief Keep each target's geodesic distances in this folder (empty: no cache). */
   std::string cache_folder;
   /** \brief Threads the pairs run on (0: all cores). */
   int threads = 0;
 };
+
+/** \brief The seed of the perturbations of shape shape_index (its position in
+ * DatasetDescription::shapes): noiseSeed (base_seed, shape_index) with its bits flipped by
+ * a constant, so that a shape's motion and noise of one base seed are different streams.
+ */
+inline std::uint64_t
+motionSeed (std::uint64_t base_seed, std::size_t shape_index)
+{
+  return noiseSeed (base_seed, shape_index) ^ 0x6d6f74696f6e0000ull;
+}
+
+/** \brief False with a one-line reason for an uneven density without resampling, a
+ * resampling beyond max_evaluation_samples or a density ratio below 1.
+ */
+bool
+checkPerturbation (const EvaluationOptions& options, std::string& error);
+
+/** \brief What options perturb, for the label of a table: "" for nothing, else e.g.
+ * " so3 resample 10000 uneven", with " seed N" for a motion seed other than 0.
+ */
+std::string
+perturbationLabel (const EvaluationOptions& options);
+
+/** \brief A shape's input as an evaluation gives it to the methods, and what its points
+ * stand for on the clean mesh.
+ * \ingroup symmatch
+ */
+struct EvaluationInput
+{
+  /** \brief The points the methods see. */
+  pcl::PointCloud<pcl::PointXYZ> points;
+  /** \brief Per point, the mesh vertex it stands for: its own, or for a sample the nearest
+   * corner of its triangle. A map's predicted point counts as this vertex.
+   */
+  std::vector<int> vertex;
+  /** \brief The points whose errors are measured when the shape is a source: the vertex of
+   * each ground-truth row, or every sample.
+   */
+  std::vector<int> measured;
+  /** \brief Per measured point, its ground-truth row: row i for the i-th, for a sample the
+   * row of its vertex (rowOfVertex).
+   */
+  std::vector<int> measured_rows;
+  /** \brief The rigid motion of the input: points = rotation * p + translation for the
+   * unmoved p (the vertices or samples, noisy for faust_n).
+   */
+  Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity ();
+  Eigen::Vector3f translation = Eigen::Vector3f::Zero ();
+};
+
+/** \brief The input of shape (position shape_index in the dataset) under options: its
+ * vertices, or options.resample samples of its surface (drawn from a generator seeded by the
+ * first number of Random (motionSeed (options.motion_seed, shape_index))); then with
+ * options.noisy the FAUST-N noise (of the mesh's height, noiseSeed (options.noise_seed,
+ * shape_index)); then the motion of options.rotation about the centroid of those points
+ * (from a generator seeded by the second number). Returns false with a one-line reason
+ * (checkPerturbation, or a mesh that cannot be sampled); input is then unchanged.
+ */
+bool
+makeEvaluationInput (const DatasetShape& shape, std::size_t shape_index, const EvaluationOptions& options,
+                     EvaluationInput& input, std::string& error);
 
 /** \brief A method, raw or refined by ZoomOut, and what it measured.
  * \ingroup symmatch
@@ -154,9 +258,10 @@ struct EvaluationResult
  */
 using EvaluationProgress = std::function<void (const std::string& stage, std::size_t done, std::size_t total)>;
 
-/** \brief Errors of map (from the rows of source to the rows of target) at the ground-truth
- * rows: errors[i] measures map[source_rows[i]] against truth_rows[i] with measure (the
- * target's). Returns false with a one-line reason when a row is out of range.
+/** \brief Errors of map (from the points of source to the vertices of target) at the
+ * source's measured points: errors[i] measures map[source_rows[i]] against truth_rows[i]
+ * with measure (the target's). Returns false with a one-line reason when a row is out of
+ * range.
  */
 bool
 pairErrors (const GeodesicError& measure, const std::vector<int>& map, const std::vector<int>& source_rows,
@@ -178,8 +283,8 @@ accuracyThresholds ();
 std::vector<double>
 accuracyCurve (std::vector<float> errors);
 
-/** \brief Evaluates every method of options on the pairs of plan: loads the shapes (adding
- * noise when asked), describes them (and their mirror images, for symmetry), computes their
+/** \brief Evaluates every method of options on the pairs of plan: loads the shapes and makes
+ * their inputs (makeEvaluationInput), describes them (and their mirror images, for symmetry), computes their
  * bases when refining, then target by target computes the geodesic distances (so that one
  * shape's are in memory at a time) and measures every pair's maps into it, in parallel.
  * Returns false with a one-line reason naming the shape or pair at the first failure.
