@@ -42,9 +42,17 @@ printUsage (const char* program)
               "  -fpfh_radius F       FPFH radius, same unit (default 0.2)\n"
               "  -shot_radius F       SHOT radius, same unit (default 0.15)\n"
               "%s"
-              "  -zoomout_basis B     mesh (default) or cloud: the Laplacian ZoomOut uses; faust_n is always\n"
-              "                       refined on its noisy clouds\n"
+              "  -zoomout_basis B     mesh (default) or cloud: the Laplacian ZoomOut uses; faust_n and\n"
+              "                       -resample are always refined on their clouds\n"
               "  -noise_seed N        base seed of faust_n's noise (default 0)\n"
+              "  -rotate R            none (default), yaw or so3: turn each input through its centroid about\n"
+              "                       y (yaw) or uniformly (so3), and move it up to twice its RMS radius\n"
+              "  -resample N          each input is N area-weighted random samples of its mesh (0, the\n"
+              "                       default: the vertices); errors are measured at every source sample;\n"
+              "                       ZoomOut refines resampled inputs on their cloud Laplacian\n"
+              "  -density D           uniform (default) or uneven: with -resample, a density 10x higher one\n"
+              "                       RMS radius ahead of the centroid than behind it, along a random direction\n"
+              "  -motion_seed N       base seed of the rotations, translations and samples (default 0)\n"
               "  -split S             test (default) or train: the shapes evaluated\n"
               "  -pairs N             only N of the pairs (or shapes), evenly spread over the list\n"
               "  -cache DIR           keep each test shape's geodesic distances in DIR\n"
@@ -94,6 +102,35 @@ readMethods (const std::string& list, std::vector<DescriptorMethod>& methods)
   return true;
 }
 
+/** \brief Reads -rotate, -resample, -density and -motion_seed into evaluation; false with a
+ * one-line error.
+ */
+bool
+readPerturbation (int argc, char** argv, EvaluationOptions& evaluation)
+{
+  std::string rotation = "none", density = "uniform";
+  int resample = 0, motion_seed = 0;
+  if (!program::readChoice (argc, argv, "-rotate", {"none", "yaw", "so3"}, rotation) ||
+      !program::readChoice (argc, argv, "-density", {"uniform", "uneven"}, density) ||
+      !program::readOption (argc, argv, "-resample", 0, int (max_evaluation_samples), resample) ||
+      !program::readOption (argc, argv, "-motion_seed", 0, motion_seed))
+    return false;
+  if (find_argument (argc, argv, "-density") >= 0 && resample == 0) {
+    print_error ("-density needs -resample N: without it the inputs are the meshes' own vertices\n");
+    return false;
+  }
+  parseInputRotation (rotation, evaluation.rotation);
+  evaluation.resample = std::size_t (resample);
+  evaluation.density.uneven = density == "uneven";
+  evaluation.motion_seed = std::uint64_t (motion_seed);
+  std::string error;
+  if (!checkPerturbation (evaluation, error)) {
+    print_error ("%s\n", error.c_str ());
+    return false;
+  }
+  return true;
+}
+
 /** \brief Writes the per-pair CSV, the curves and their plot where asked (empty path: not
  * asked); false with a one-line error.
  */
@@ -134,8 +171,9 @@ main (int argc, char** argv)
   std::vector<std::string> files;
   const std::vector<std::string> options = {
       "-data",          "-dataset",     "-folder",      "-task",          "-method",     "-model",
-      "-normal_radius", "-fpfh_radius", "-shot_radius", "-zoomout_basis", "-noise_seed", "-split",
-      "-pairs",         "-cache",       "-csv",         "-curve",         "-svg",        "-threads"};
+      "-normal_radius", "-fpfh_radius", "-shot_radius", "-zoomout_basis", "-noise_seed", "-rotate",
+      "-resample",      "-density",     "-motion_seed", "-split",         "-pairs",      "-cache",
+      "-csv",           "-curve",       "-svg",         "-threads"};
   const int status = program::parseArguments (argc, argv, program::withZoomOutOptions (options), {"-zoomout"}, 0,
                                               "no file arguments", printUsage, files);
   if (status >= 0)
@@ -144,12 +182,13 @@ main (int argc, char** argv)
   std::string task = "match", split = "test", method_list = "learned", basis_kind = "mesh";
   std::string csv_path, curve_path, svg_path;
   EvaluationOptions evaluation;
-  parse_argument (argc, argv, "-task", task);
+  if (!program::readChoice (argc, argv, "-task", {"match", "symmetry"}, task) ||
+      !program::readChoice (argc, argv, "-split", {"test", "train"}, split) ||
+      !program::readChoice (argc, argv, "-zoomout_basis", {"mesh", "cloud"}, basis_kind))
+    return 1;
   std::string model_path = task == "symmetry" ? getDefaultSymmetryModelPath () : getDefaultModelPath ();
-  parse_argument (argc, argv, "-split", split);
   parse_argument (argc, argv, "-method", method_list);
   parse_argument (argc, argv, "-model", model_path);
-  parse_argument (argc, argv, "-zoomout_basis", basis_kind);
   parse_argument (argc, argv, "-cache", evaluation.cache_folder);
   parse_argument (argc, argv, "-csv", csv_path);
   parse_argument (argc, argv, "-curve", curve_path);
@@ -160,25 +199,14 @@ main (int argc, char** argv)
       !program::readOption (argc, argv, "-fpfh_radius", 0.0, descriptor_options.fpfh_radius) ||
       !program::readOption (argc, argv, "-shot_radius", 0.0, descriptor_options.shot_radius) ||
       !program::readOption (argc, argv, "-noise_seed", 0, noise_seed) ||
-      !program::readOption (argc, argv, "-pairs", 0, pair_limit) || !program::readThreads (argc, argv, threads))
+      !program::readOption (argc, argv, "-pairs", 0, pair_limit) || !program::readThreads (argc, argv, threads) ||
+      !readPerturbation (argc, argv, evaluation))
     return 1;
   descriptor_options.threads = evaluation.threads = threads;
   if (!program::readZoomOut (argc, argv, threads, evaluation.zoomout, evaluation.zoomout_options))
     return 1;
   evaluation.zoomout_options.threads = 1;  // the pairs run in parallel instead
 
-  if (task != "match" && task != "symmetry") {
-    print_error ("-task must be match or symmetry, not '%s'\n", task.c_str ());
-    return 1;
-  }
-  if (split != "test" && split != "train") {
-    print_error ("-split must be test or train, not '%s'\n", split.c_str ());
-    return 1;
-  }
-  if (basis_kind != "mesh" && basis_kind != "cloud") {
-    print_error ("-zoomout_basis must be mesh or cloud, not '%s'\n", basis_kind.c_str ());
-    return 1;
-  }
   if (!(descriptor_options.normal_radius > 0) || !(descriptor_options.fpfh_radius > 0) ||
       !(descriptor_options.shot_radius > 0)) {
     print_error ("-normal_radius, -fpfh_radius and -shot_radius must be positive\n");
@@ -210,9 +238,10 @@ main (int argc, char** argv)
   evaluation.noisy = dataset_name == "faust_n";
   evaluation.noise_seed = std::uint64_t (noise_seed);
   evaluation.mesh_basis = basis_kind == "mesh";
-  if (evaluation.noisy && evaluation.zoomout && find_argument (argc, argv, "-zoomout_basis") >= 0 &&
-      evaluation.mesh_basis) {
-    print_error ("faust_n's inputs are clouds: its ZoomOut uses the cloud Laplacian\n");
+  if ((evaluation.noisy || evaluation.resample > 0) && evaluation.zoomout &&
+      find_argument (argc, argv, "-zoomout_basis") >= 0 && evaluation.mesh_basis) {
+    print_error ("%s inputs are clouds: their ZoomOut uses the cloud Laplacian\n",
+                 evaluation.noisy ? "faust_n's" : "resampled");
     return 1;
   }
   evaluation.task = task == "symmetry" ? EvaluationTask::SYMMETRY : EvaluationTask::MATCH;
@@ -222,7 +251,8 @@ main (int argc, char** argv)
     print_error ("%s\n", error.c_str ());
     return 1;
   }
-  const std::string label = (evaluation.noisy ? "faust_n" : dataset.name) + (split == "train" ? " train" : "");
+  const std::string label = (evaluation.noisy ? "faust_n" : dataset.name) + (split == "train" ? " train" : "") +
+                            perturbationLabel (evaluation);
   print_info ("%s, %s, %s split: %zu %s of %zu shapes, methods %s%s\n", label.c_str (), task.c_str (), split.c_str (),
               plan.pairs.size (), symmetry ? "shapes" : "pairs", plan.shapes.size (), method_list.c_str (),
               evaluation.zoomout ? ", with ZoomOut" : "");

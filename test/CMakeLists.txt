@@ -87,6 +87,10 @@ symmatch_expect_failure(train_synthetic_unwritable "No such file"
   ${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/out.model)
 symmatch_expect_failure(match_bad_zoomout_k1 "-zoomout_k1 (5) must be at least -zoomout_k0 (20)"
   $<TARGET_FILE:pcl_symmatch_match> -zoomout -zoomout_k1 5 a.ply b.ply)
+symmatch_expect_failure(eval_bad_rotate "-rotate must be none, yaw or so3, not 'roll'"
+  $<TARGET_FILE:pcl_symmatch_eval> -rotate roll)
+symmatch_expect_failure(eval_density_without_resample "-density needs -resample N"
+  $<TARGET_FILE:pcl_symmatch_eval> -density uneven)
 symmatch_expect_failure(symmetry_bad_zoomout_step "-zoomout_step must be at least 1"
   $<TARGET_FILE:pcl_symmatch_symmetry> -zoomout -zoomout_step 0 a.ply)
 

@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+
 namespace pcl {
 namespace symmatch {
 namespace program {
@@ -27,6 +29,23 @@ parseArguments (int argc, char** argv, const std::vector<std::string>& options,
     return 1;
   }
   return -1;
+}
+
+bool
+readChoice (int argc, char** argv, const char* name, const std::vector<std::string>& choices, std::string& value)
+{
+  std::string word;
+  if (pcl::console::parse_argument (argc, argv, name, word) < 0)
+    return true;
+  if (std::find (choices.begin (), choices.end (), word) != choices.end ()) {
+    value = word;
+    return true;
+  }
+  std::string listed;
+  for (std::size_t i = 0; i < choices.size (); ++i)
+    listed += (i == 0 ? "" : i + 1 == choices.size () ? " or " : ", ") + choices[i];
+  pcl::console::print_error ("%s must be %s, not '%s'\n", name, listed.c_str (), word.c_str ());
+  return false;
 }
 
 bool

@@ -21,32 +21,48 @@ parseArguments (int argc, char** argv, const std::vector<std::string>& options,
                 void (*usage) (const char*), std::vector<std::string>& files);
 
 /** \brief Reads the number of option name into value when it is given (readIntegerOption or
- * readNumberOption, by the type of value), at least minimum; false with a one-line error.
+ * readNumberOption, by the type of value), within [minimum, maximum]; false with a one-line
+ * error.
  */
 template <typename Number>
 inline bool
-readOption (int argc, char** argv, const char* name, Number minimum, Number& value)
+readOption (int argc, char** argv, const char* name, Number minimum, Number maximum, Number& value)
 {
   std::string error;
   bool read;
   if constexpr (std::is_integral_v<Number>) {
-    const long long maximum = std::numeric_limits<Number>::max () > std::numeric_limits<long long>::max ()
-                                  ? std::numeric_limits<long long>::max ()
-                                  : (long long)std::numeric_limits<Number>::max ();
+    constexpr long long largest = std::numeric_limits<long long>::max ();
+    const long long top = std::is_signed_v<Number> || (unsigned long long)maximum <= (unsigned long long)largest
+                              ? (long long)maximum
+                              : largest;
     long long number = (long long)value;
-    read = readIntegerOption (argc, argv, name, (long long)minimum, maximum, number, error);
+    read = readIntegerOption (argc, argv, name, (long long)minimum, top, number, error);
     value = Number (number);
   }
   else {
     double number = double (value);
-    read = readNumberOption (argc, argv, name, double (minimum), double (std::numeric_limits<Number>::max ()), number,
-                             error);
+    read = readNumberOption (argc, argv, name, double (minimum), double (maximum), number, error);
     value = Number (number);
   }
   if (!read)
     pcl::console::print_error ("%s\n", error.c_str ());
   return read;
 }
+
+/** \brief readOption up to the largest value of the type. */
+template <typename Number>
+inline bool
+readOption (int argc, char** argv, const char* name, Number minimum, Number& value)
+{
+  return readOption (argc, argv, name, minimum, std::numeric_limits<Number>::max (), value);
+}
+
+/** \brief Reads the word of option name into value when it is given (else value is left as it
+ * is); false with a one-line error naming the choices ("-task must be match or symmetry, not
+ * 'pose'") for a word not among them.
+ */
+bool
+readChoice (int argc, char** argv, const char* name, const std::vector<std::string>& choices, std::string& value);
 
 /** \brief Reads -threads (0, the default: all cores); false with a one-line error. */
 bool

@@ -121,6 +121,30 @@ TEST_F (EvalAppTest, SymmetryAndZoomOutOnRemeshedData)
   EXPECT_NE (again.output.find ("(2 read from the cache)"), std::string::npos) << again.output;
 }
 
+TEST_F (EvalAppTest, PerturbedInputsAreLabelledAndReproducible)
+{
+  // The label names the perturbation; the same flags give the same bytes whatever -threads.
+  const fs::path csv = root_ / "moved.csv";
+  const std::string args = "-folder " + writePoses ().string () +
+                           " -method trivial -rotate so3 -resample 300 -density uneven -motion_seed 2 -csv " +
+                           csv.string ();
+  test::RunResult result = run (args + " -threads 1");
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("| poses so3 resample 300 uneven seed 2 | match | trivial | 2 |"), std::string::npos)
+      << result.output;
+  const std::string first = test::readFile (csv.string ());
+  EXPECT_NE (first.find ("\nposes so3 resample 300 uneven seed 2,match,trivial,p8,p9,"), std::string::npos) << first;
+  ASSERT_EQ (run (args + " -threads 2").status, 0);
+  EXPECT_EQ (test::readFile (csv.string ()), first);
+
+  // Symmetry of turned, resampled inputs, refined on the samples' cloud Laplacian.
+  result = run ("-folder " + writeRemeshed ().string () +
+                " -task symmetry -method trivial -rotate yaw -resample 200 -zoomout -zoomout_k0 6 -zoomout_k1 16");
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("| remeshed yaw resample 200 | symmetry | trivial+zo | 2 |"), std::string::npos)
+      << result.output;
+}
+
 TEST_F (EvalAppTest, EachTaskDefaultsToItsOwnModel)
 {
   const std::string folder = " -method learned -folder " + writeRemeshed ().string ();
@@ -150,6 +174,14 @@ TEST_F (EvalAppTest, BadInputGetsOneLineAndFailure)
   expectFailure (folder + " -dataset faust_r", "either -folder or -dataset");
   expectFailure (folder + " -method learned -model " + (poses / "off" / "p0.off").string (), "p0.off");
   expectFailure (folder + " -zoomout_basis voxels", "-zoomout_basis must be mesh or cloud");
+  expectFailure (folder + " -rotate spin", "-rotate must be none, yaw or so3, not 'spin'");
+  expectFailure (folder + " -resample -5", "-resample must be at least 0");
+  expectFailure (folder + " -resample 5000000", "-resample must be at most 1000000");
+  expectFailure (folder + " -resample 1e3", "-resample must be a whole number");
+  expectFailure (folder + " -motion_seed x", "-motion_seed must be a whole number");
+  expectFailure (folder + " -density uneven", "-density needs -resample N");
+  expectFailure (folder + " -resample 100 -density patchy", "-density must be uniform or uneven");
+  expectFailure (folder + " -resample 100 -zoomout -zoomout_basis mesh", "resampled inputs are clouds");
   expectFailure (folder + " -bogus 1", "unknown option");
   expectFailure (folder + " extra.off", "no file arguments");
   expectFailure (folder + " -method trivial -csv " + (root_ / "no" / "such" / "dir.csv").string (), "no folder");
