@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -74,6 +76,17 @@ public:
     const double u1 = 1.0 - uniform ();  // in (0, 1]
     const double u2 = uniform ();
     return std::sqrt (-2.0 * std::log (u1)) * std::cos (6.283185307179586 * u2);
+  }
+
+  /** \brief A point uniform on the unit sphere: z uniform in [-1, 1], then the azimuth uniform
+   * in [0, 2 pi) (Archimedes: equal heights of the sphere have equal areas).
+   */
+  std::array<double, 3>
+  unitVector ()
+  {
+    const double z = uniform (-1.0, 1.0), azimuth = uniform (0.0, 6.283185307179586);
+    const double planar = std::sqrt (std::max (0.0, 1.0 - z * z));
+    return {planar * std::cos (azimuth), planar * std::sin (azimuth), z};
   }
 
   /** \brief k distinct indices of [0, n), k <= n, in random order (partial Fisher-Yates). */

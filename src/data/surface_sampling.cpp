@@ -4,6 +4,7 @@
 #include <pcl/common/point_tests.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -61,9 +62,8 @@ sampleSurface (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector
   SurfaceSamples samples;
   std::vector<double> weights = areas;
   if (density.uneven) {
-    const double z = random.uniform (-1.0, 1.0), phi = random.uniform (0.0, 2.0 * M_PI);
-    const double planar = std::sqrt (std::max (0.0, 1.0 - z * z));
-    const Eigen::Vector3d d (planar * std::cos (phi), planar * std::sin (phi), z);
+    const std::array<double, 3> direction = random.unitVector ();
+    const Eigen::Vector3d d (direction[0], direction[1], direction[2]);
     samples.direction = d.cast<float> ();
     Eigen::Vector3d centre = Eigen::Vector3d::Zero ();
     for (std::size_t t = 0; t < triangles.size (); ++t)

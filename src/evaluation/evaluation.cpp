@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -47,15 +48,6 @@ secondsSince (Clock::time_point start)
   return std::chrono::duration<double> (Clock::now () - start).count ();
 }
 
-/** \brief A uniform direction: z uniform in [-1, 1], the azimuth in [0, 2 pi). */
-Eigen::Vector3d
-uniformDirection (Random& random)
-{
-  const double z = random.uniform (-1.0, 1.0), azimuth = random.uniform (0.0, 2.0 * M_PI);
-  const double planar = std::sqrt (std::max (0.0, 1.0 - z * z));
-  return {planar * std::cos (azimuth), planar * std::sin (azimuth), z};
-}
-
 /** \brief A rotation of kind (not NONE) drawn from random: for SO3 Shoemake's uniformly
  * random unit quaternion, which is never a reflection.
  */
@@ -86,8 +78,9 @@ moveInput (InputRotation kind, Random& random, EvaluationInput& input)
     second_moment += (point.getVector3fMap ().cast<double> () - centroid).squaredNorm ();
   const double rms_radius = std::sqrt (second_moment / double (input.points.size ()));
   const Eigen::Matrix3d rotation = randomRotation (kind, random);
-  const Eigen::Vector3d direction = uniformDirection (random);
-  const Eigen::Vector3d shift = random.uniform (0.0, 2.0 * rms_radius) * direction;
+  const std::array<double, 3> direction = random.unitVector ();
+  const Eigen::Vector3d shift =
+      random.uniform (0.0, 2.0 * rms_radius) * Eigen::Vector3d (direction[0], direction[1], direction[2]);
   const Eigen::Vector3d translation = centroid - rotation * centroid + shift;
   for (pcl::PointXYZ& point : input.points)
     point.getVector3fMap () = (rotation * point.getVector3fMap ().cast<double> () + translation).cast<float> ();

@@ -44,6 +44,7 @@ struct SurfaceDensity
  */
 struct SurfaceSamples
 {
+  /** \brief The samples, in the order drawn. */
   pcl::PointCloud<pcl::PointXYZ> points;
   /** \brief Per point, its position in the mesh's triangles. */
   std::vector<int> triangle;

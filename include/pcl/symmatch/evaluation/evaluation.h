@@ -184,9 +184,10 @@ struct EvaluationInput
    */
   std::vector<int> measured_rows;
   /** \brief The rigid motion of the input: points = rotation * p + translation for the
-   * unmoved p (the vertices or samples, noisy for faust_n).
+   * unmoved p (the vertices or samples, noisy for faust_n); the identity without rotation.
    */
   Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity ();
+  /** \brief The translation of the motion (rotation's). */
   Eigen::Vector3f translation = Eigen::Vector3f::Zero ();
 };
 
