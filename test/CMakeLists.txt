@@ -19,7 +19,7 @@ set(SYMMATCH_TEST_SUITES
   io/test_shape_io io/test_pcd io/test_ply io/test_obj_off io/test_index_map
   geometry/test_geodesic_distance geometry/test_laplace_beltrami
   matching/test_nearest_rows matching/test_zoomout
-  data/test_dataset data/test_synthetic_figure
+  data/test_dataset data/test_surface_sampling data/test_synthetic_figure
   visualization/test_svg_plot visualization/test_correspondence_colors
   evaluation/test_geodesic_error evaluation/test_map_error evaluation/test_evaluation
   training/test_augmentation training/test_training_shape training/test_training_pair_sampler
@@ -87,6 +87,10 @@ symmatch_expect_failure(train_synthetic_unwritable "No such file"
   ${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/out.model)
 symmatch_expect_failure(match_bad_zoomout_k1 "-zoomout_k1 (5) must be at least -zoomout_k0 (20)"
   $<TARGET_FILE:pcl_symmatch_match> -zoomout -zoomout_k1 5 a.ply b.ply)
+symmatch_expect_failure(eval_bad_rotate "-rotate must be none, yaw or so3, not 'roll'"
+  $<TARGET_FILE:pcl_symmatch_eval> -rotate roll)
+symmatch_expect_failure(eval_density_without_resample "-density needs -resample N"
+  $<TARGET_FILE:pcl_symmatch_eval> -density uneven)
 symmatch_expect_failure(symmetry_bad_zoomout_step "-zoomout_step must be at least 1"
   $<TARGET_FILE:pcl_symmatch_symmetry> -zoomout -zoomout_step 0 a.ply)
 
