@@ -58,6 +58,10 @@ printUsage (const char* program)
               "  -minutes F            stop after this much wall time, as if the iterations were done\n"
               "  -comm_rows N          rows of the unsupervised commutativity estimator (default 256)\n"
               "  -subsampling S        random (default) or farthest: how the points of a cloud are drawn\n"
+              "                        from the vertices; or surface: area-weighted points on the\n"
+              "                        triangles, as a scanner samples a body\n"
+              "  -uneven F             with -subsampling surface, the probability that a cloud is\n"
+              "                        sampled ten times more densely on one side (default 0)\n"
               "  -noise F              Gaussian noise sigma as a fraction of the height (default 0: off)\n"
               "  -outliers F           fraction of points replaced by uniform ones in the box (default 0)\n"
               "  -scale F              largest random stretch of each axis, as 1 + F (default 0: off)\n"
@@ -130,6 +134,7 @@ readSettings (int argc, char** argv, Settings& settings)
                                                "-rotation",
                                                "-frame",
                                                "-mirror",
+                                               "-uneven",
                                                "-validation_shapes",
                                                "-validation_pairs",
                                                "-validation_rows",
@@ -181,7 +186,7 @@ readSettings (int argc, char** argv, Settings& settings)
   settings.frame =
       frame == "principal" ? InputNormalization::Mode::PRINCIPAL_FRAME : InputNormalization::Mode::CENTROID_RMS;
   if (!parseSubsampling (subsampling, options.augmentation.subsampling)) {
-    print_error ("unknown subsampling '%s' (random or farthest)\n", subsampling.c_str ());
+    print_error ("unknown subsampling '%s' (random, farthest or surface)\n", subsampling.c_str ());
     return 1;
   }
   options.loss.gamma = defaultGamma (options.loss.objective);
@@ -192,7 +197,8 @@ readSettings (int argc, char** argv, Settings& settings)
       !program::readOption (argc, argv, "-outliers", 0.0, options.augmentation.outliers) ||
       !program::readOption (argc, argv, "-scale", 0.0, options.augmentation.scale) ||
       !program::readOption (argc, argv, "-rotation", 0.0, options.augmentation.rotation) ||
-      !program::readOption (argc, argv, "-mirror", 0.0, options.augmentation.mirror))
+      !program::readOption (argc, argv, "-mirror", 0.0, options.augmentation.mirror) ||
+      !program::readOption (argc, argv, "-uneven", 0.0, options.augmentation.uneven))
     return 1;
   int iterations = 10000, comm_rows = 256, validate_every = 250, checkpoint_every = 100, seed = 1;
   if (!program::readOption (argc, argv, "-minutes", 0.0, run.minutes) ||

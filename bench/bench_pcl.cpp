@@ -68,11 +68,44 @@ defaultArchitecture ()
   return model;
 }
 
+/** \brief The default architecture normalising into the principal frame, with a reference of
+ * the trained models' size (4096 rows) made of its own embeddings of the cloud in one of its
+ * frames, so that, as with a trained model, one turn stands out (the close call's second
+ * scoring is not paid).
+ */
+EmbeddingModel::ConstPtr
+principalFrameArchitecture (const pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  const auto model = std::make_shared<EmbeddingModel> ();
+  model->getNetwork ().initialize (1);
+  InputNormalization normalization;
+  normalization.mode = InputNormalization::Mode::PRINCIPAL_FRAME;
+  model->setNormalization (normalization);
+  const Eigen::MatrixXf points = cloud.getMatrixXfMap (3, 4, 0).transpose ();
+  std::vector<InputTransform> candidates;
+  Eigen::MatrixXf reference;
+  if (!normalization.candidates (points, candidates) ||
+      !model->getNetwork ().embed (candidates[3].apply (points.topRows (4096)), reference, kThreads))
+    return nullptr;
+  model->setReference (reference);
+  return model;
+}
+
 void
 BM_EmbeddingFeature (benchmark::State& state)
 {
   const auto cloud = figureCloud (1);
   const EmbeddingModel::ConstPtr model = defaultArchitecture ();
+  for (auto _ : state)
+    benchmark::DoNotOptimize (embed (cloud, model)->data ());
+}
+
+/** \brief BM_EmbeddingFeature with the frame found and chosen among its turns. */
+void
+BM_EmbeddingFeaturePrincipalFrame (benchmark::State& state)
+{
+  const auto cloud = figureCloud (1);
+  const EmbeddingModel::ConstPtr model = principalFrameArchitecture (*cloud);
   for (auto _ : state)
     benchmark::DoNotOptimize (embed (cloud, model)->data ());
 }
@@ -133,6 +166,7 @@ BM_DescriptorCorrespondences (benchmark::State& state)
 }  // namespace
 
 BENCHMARK (BM_EmbeddingFeature)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_EmbeddingFeaturePrincipalFrame)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_Normals)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_NormalsAndFPFH)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_NormalsAndSHOT)->Unit (benchmark::kMillisecond)->UseRealTime ();

@@ -21,6 +21,8 @@ parseSubsampling (const std::string& name, Subsampling& out)
     out = Subsampling::RANDOM;
   else if (name == "farthest")
     out = Subsampling::FARTHEST_POINT;
+  else if (name == "surface")
+    out = Subsampling::SURFACE;
   else
     return false;
   return true;
@@ -29,7 +31,7 @@ parseSubsampling (const std::string& name, Subsampling& out)
 const char*
 subsamplingName (Subsampling s)
 {
-  return s == Subsampling::FARTHEST_POINT ? "farthest" : "random";
+  return s == Subsampling::FARTHEST_POINT ? "farthest" : s == Subsampling::SURFACE ? "surface" : "random";
 }
 
 bool
@@ -53,6 +55,14 @@ checkAugmentation (const AugmentationOptions& options, std::string& error)
   }
   if (!(options.mirror >= 0 && options.mirror <= 1)) {
     error = "augmentation mirror probability must be in [0, 1], not " + std::to_string (options.mirror);
+    return false;
+  }
+  if (!(options.uneven >= 0 && options.uneven <= 1)) {
+    error = "uneven density probability must be in [0, 1], not " + std::to_string (options.uneven);
+    return false;
+  }
+  if (options.uneven > 0 && options.subsampling != Subsampling::SURFACE) {
+    error = "uneven density needs surface subsampling";
     return false;
   }
   return true;

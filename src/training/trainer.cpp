@@ -64,10 +64,13 @@ TrainerOptions::describe () const
          std::to_string (loss.comm_rows) + ", flip_axis " + std::to_string (loss.flip_axis) + ", pairs " +
          std::to_string (pairs) + ", points " + std::to_string (points) + ", lr " + formatNumber (learning_rate) +
          ", cosine " + std::to_string (cosine_iterations) + ", subsampling " +
-         subsamplingName (augmentation.subsampling) + ", noise " + formatNumber (augmentation.noise) + ", outliers " +
-         formatNumber (augmentation.outliers) + ", scale " + formatNumber (augmentation.scale) + ", rotation " +
-         formatNumber (augmentation.rotation) + ", mirror " + formatNumber (augmentation.mirror) + ", seed " +
-         std::to_string (seed) + ", threads " + std::to_string (threads);
+         subsamplingName (augmentation.subsampling) +
+         // Named only where it can act, so that the other runs' descriptions (and checkpoints) stay as they were.
+         (augmentation.subsampling == Subsampling::SURFACE ? ", uneven " + formatNumber (augmentation.uneven) : "") +
+         ", noise " + formatNumber (augmentation.noise) + ", outliers " + formatNumber (augmentation.outliers) +
+         ", scale " + formatNumber (augmentation.scale) + ", rotation " + formatNumber (augmentation.rotation) +
+         ", mirror " + formatNumber (augmentation.mirror) + ", seed " + std::to_string (seed) + ", threads " +
+         std::to_string (threads);
 }
 
 bool

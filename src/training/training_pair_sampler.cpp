@@ -1,4 +1,5 @@
 #include "common/random.h"
+#include <pcl/symmatch/data/surface_sampling.h>
 #include <pcl/symmatch/training/training_pair_sampler.h>
 
 #include <pcl/common/point_tests.h>
@@ -51,14 +52,14 @@ shapeProblem (const TrainingShape& shape, int points, bool with_symmetry)
 class SampledPoints
 {
 public:
-  SampledPoints (const TrainingShape& shape, const std::vector<int>& sample)
-  : shape_ (shape), points_ (new pcl::PointCloud<pcl::PointXYZ>), in_sample_ (shape.vertices.size (), -1)
+  /** The points, and per point the vertex whose part it takes (itself, for a vertex). */
+  SampledPoints (const TrainingShape& shape, const pcl::PointCloud<pcl::PointXYZ>& points,
+                 const std::vector<int>& parts)
+  : shape_ (shape), points_ (new pcl::PointCloud<pcl::PointXYZ> (points)), in_sample_ (shape.vertices.size (), -1)
   {
-    points_->reserve (sample.size ());
-    for (std::size_t k = 0; k < sample.size (); ++k) {
-      points_->push_back (shape.vertices[sample[k]]);
-      in_sample_[sample[k]] = int (k);
-    }
+    // A vertex whose part several points take answers with the first of them.
+    for (std::size_t k = parts.size (); k-- > 0;)
+      in_sample_[parts[k]] = int (k);
     nearest_ = in_sample_;
     if (shape.neighbours.size () == shape.vertices.size () * std::size_t (training_shape_neighbours))
       lists_ = shape.neighbours.data ();
@@ -100,6 +101,34 @@ private:
   std::vector<int> found_;
   std::vector<float> squared_;
 };
+
+/** The points of one training cloud of shape, clean, and per point the vertex whose part it
+ * takes: sampled vertices, or (Subsampling::SURFACE) points on the triangles, each taking
+ * the part of its triangle's nearest corner, with an uneven density with probability
+ * augmentation.uneven (drawn only then, so that other runs keep their random stream).
+ */
+bool
+drawPoints (const TrainingShape& shape, int count, const AugmentationOptions& augmentation, Random& random,
+            pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<int>& parts, std::string& error)
+{
+  if (augmentation.subsampling != Subsampling::SURFACE) {
+    parts = subsample (shape.vertices, count, augmentation.subsampling, random);
+    cloud.clear ();
+    for (int v : parts)
+      cloud.push_back (shape.vertices[std::size_t (v)]);
+    return true;
+  }
+  SurfaceDensity density;
+  density.uneven = augmentation.uneven > 0 && random.uniform () < augmentation.uneven;
+  SurfaceSamples samples;
+  if (!sampleSurface (shape.vertices, shape.triangles, std::size_t (count), density, random, samples, error)) {
+    error = "shape '" + shape.name + "': " + error;
+    return false;
+  }
+  cloud = std::move (samples.points);
+  parts = std::move (samples.nearest_vertex);
+  return true;
+}
 
 /** Augments a copy of the clean sampled points and normalises it as the model's input,
  * mirrored (x -> -x, as the loss makes its flipped clouds) when asked.
@@ -152,7 +181,9 @@ makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, co
     return false;
   const bool mirroring = augmentation.mirror > 0;
   for (const TrainingShape* shape : {&x, &y}) {
-    error = shapeProblem (*shape, points, with_symmetry || mirroring);
+    // Points on a surface are not its vertices: any number of them may be drawn.
+    const bool on_surface = augmentation.subsampling == Subsampling::SURFACE;
+    error = shapeProblem (*shape, on_surface ? 0 : points, with_symmetry || mirroring);
     if (!error.empty ())
       return false;
   }
@@ -165,9 +196,12 @@ makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, co
   // Drawn only when mirroring, so that runs without it keep their random stream.
   const bool mirror_x = mirroring && random.uniform () < augmentation.mirror;
   const bool mirror_y = mirroring && random.uniform () < augmentation.mirror;
-  const std::vector<int> sx = subsample (x.vertices, points, augmentation.subsampling, random);
-  const std::vector<int> sy = subsample (y.vertices, points, augmentation.subsampling, random);
-  SampledPoints sampled_x (x, sx), sampled_y (y, sy);
+  pcl::PointCloud<pcl::PointXYZ> cloud_x, cloud_y;
+  std::vector<int> sx, sy;  // per point, the vertex whose part it takes
+  if (!drawPoints (x, points, augmentation, random, cloud_x, sx, error) ||
+      !drawPoints (y, points, augmentation, random, cloud_y, sy, error))
+    return false;
+  SampledPoints sampled_x (x, cloud_x, sx), sampled_y (y, cloud_y, sy);
   TrainingPair<float> result;
   result.map_xy.resize (sx.size ());
   for (std::size_t k = 0; k < sx.size (); ++k) {

@@ -84,6 +84,7 @@ makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& e
 
   out.name = shape.name;
   out.vertices = shape.vertices;
+  out.triangles = shape.triangles;
   out.row_of_vertex = std::move (row_of_vertex);
   out.row_vertex = shape.rows;
   out.neighbours = std::move (neighbours);

@@ -261,6 +261,9 @@ TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
   expectFailure (folder + "-objective supervised " + path ("d.model"), "unknown objective 'supervised'");
   expectFailure (folder + "-nn_loss centroid " + path ("d.model"), "unknown nn_loss 'centroid'");
   expectFailure (folder + "-subsampling grid " + path ("d.model"), "unknown subsampling 'grid'");
+  expectFailure (folder + "-uneven 0.5 " + path ("d.model"), "uneven density needs surface subsampling");
+  expectFailure (folder + "-frame upright " + path ("d.model"), "unknown frame 'upright'");
+  expectFailure (folder + "-frame principal -rotation 1 " + path ("d.model"), "rotation augmentation has no effect");
   expectFailure (folder + "-schedule step " + path ("d.model"), "unknown schedule 'step'");
   expectFailure ("-folder " + folder_ + " -points 1 " + path ("d.model"), "-points must be at least 2");
   // 8 pairs of 20000 points: soft maps of 1.6 GB, over 10 GB a step; refused before it is allocated.

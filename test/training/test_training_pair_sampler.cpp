@@ -445,3 +445,71 @@ TEST (TrainingPairSampler, TheFrameOfTheShapesOrientationIsTheOneTrainedOn)
   Eigen::MatrixXf input;
   EXPECT_FALSE (orientedInput (Eigen::MatrixXf::Ones (5, 3), normalization, Eigen::Matrix3d::Identity (), input));
 }
+
+TEST (TrainingPairSampler, SurfacePointsTakeThePartOfTheirNearestCorner)
+{
+  // Points on the sphere's triangles, mapped across to a moved copy of it: each to a point
+  // of the copy near its own corner vertex, moved; the symmetry likewise, through the mirror.
+  const DatasetShape a = mirroredSphere (3);
+  DatasetShape b = a;
+  for (auto& point : b.vertices)
+    point.x += 5;
+  const TrainingShape x = trainingShape (a), y = trainingShape (b);
+  EXPECT_EQ (x.triangles.size (), a.triangles.size ());
+  AugmentationOptions surface;
+  surface.subsampling = Subsampling::SURFACE;
+  // More points than the sphere has vertices: a surface has as many as are asked for.
+  const int count = int (a.vertices.size ()) + 300;
+  Random random (4);
+  TrainingPair<float> pair;
+  std::string error;
+  ASSERT_TRUE (makeTrainingPair (x, y, count, surface, noNormalization (), true, random, pair, error)) << error;
+  ASSERT_EQ (pair.x.rows (), count);
+  ASSERT_EQ (pair.y.rows (), count);
+  // The edge of this icosphere is about 0.15: a point is within one of its corner, and
+  // its image within about two of the moved corner.
+  int off_vertices = 0, near_images = 0, near_mirrors = 0;
+  for (int k = 0; k < count; ++k) {
+    const Eigen::Vector3f p = pair.x.row (k).transpose ();
+    EXPECT_NEAR (p.norm (), 1.0f, 0.05f);  // on the surface (the triangles' chords lie inside)
+    int corner = -1;
+    float nearest = 1e9f;
+    for (int v = 0; v < int (a.vertices.size ()); ++v) {
+      const float d = (a.vertices[v].getVector3fMap () - p).norm ();
+      if (d < nearest) {
+        nearest = d;
+        corner = v;
+      }
+    }
+    off_vertices += nearest > 1e-4f;
+    Eigen::Vector3f image = a.vertices[corner].getVector3fMap ();
+    image.x () += 5;
+    near_images += (pair.y.row (pair.map_xy[k]).transpose () - image).norm () < 0.3f;
+    near_mirrors +=
+        (pair.x.row (pair.sym_x[k]).transpose () - a.vertices[a.symmetry_rows[corner]].getVector3fMap ()).norm () <
+        0.3f;
+  }
+  EXPECT_GT (off_vertices, count * 9 / 10);
+  EXPECT_EQ (near_images, count);
+  EXPECT_EQ (near_mirrors, count);
+
+  // Uneven density is drawn from the run's stream only when asked for, and only on surfaces.
+  AugmentationOptions uneven = surface;
+  uneven.uneven = 1.0;
+  Random again (4);
+  TrainingPair<float> denser;
+  ASSERT_TRUE (makeTrainingPair (x, y, count, uneven, noNormalization (), true, again, denser, error)) << error;
+  EXPECT_FALSE (denser.x.isApprox (pair.x));
+  AugmentationOptions refused;
+  refused.uneven = 0.5;
+  EXPECT_FALSE (checkAugmentation (refused, error));
+  EXPECT_NE (std::string::npos, error.find ("needs surface subsampling")) << error;
+  refused = surface;
+  refused.uneven = 1.5;
+  EXPECT_FALSE (checkAugmentation (refused, error));
+  DatasetShape flat = a;
+  flat.triangles.clear ();
+  EXPECT_FALSE (
+      makeTrainingPair (trainingShape (flat), y, 100, surface, noNormalization (), false, random, pair, error));
+  EXPECT_NE (std::string::npos, error.find ("sphere")) << error;
+}

@@ -19,11 +19,15 @@ class Random;
  */
 enum class Subsampling
 {
-  RANDOM,         //!< uniformly at random, without replacement
-  FARTHEST_POINT  //!< farthest point sampling, spread evenly (pcl::FarthestPointSampling)
+  RANDOM,          //!< uniformly at random, without replacement
+  FARTHEST_POINT,  //!< farthest point sampling, spread evenly (pcl::FarthestPointSampling)
+  /** points drawn on the shape's triangles by area (sampleSurface), each taking the part of
+   * the nearest corner of its triangle: clouds sampled as a scanner samples, not as the
+   * dataset's meshes were made */
+  SURFACE
 };
 
-/** \brief "random" or "farthest"; false (out unchanged) for another name. */
+/** \brief "random", "farthest" or "surface"; false (out unchanged) for another name. */
 bool
 parseSubsampling (const std::string& name, Subsampling& out);
 const char*
@@ -61,16 +65,23 @@ struct AugmentationOptions
    * symmetry ground truth.
    */
   double mirror = 0.0;
+  /** \brief With Subsampling::SURFACE, the probability that a cloud's density varies across
+   * it (SurfaceDensity::uneven, ten times denser one RMS radius ahead than behind along a
+   * random direction), as a scanner sees one side more closely.
+   */
+  double uneven = 0.0;
 };
 
 /** \brief False with a one-line reason unless noise >= 0, 0 <= outliers < 1, scale >= 0,
- * rotation >= 0 and 0 <= mirror <= 1, all finite.
+ * rotation >= 0, 0 <= mirror <= 1 and 0 <= uneven <= 1 (above 0 only with
+ * Subsampling::SURFACE), all finite.
  */
 bool
 checkAugmentation (const AugmentationOptions& options, std::string& error);
 
 /** \brief count indices of distinct points of cloud, drawn uniformly (ascending) or by
- * pcl::FarthestPointSampling (in the order picked), from random alone: no global state, so
+ * pcl::FarthestPointSampling (in the order picked; Subsampling::SURFACE draws no vertices,
+ * and gives uniform ones here), from random alone: no global state, so
  * samples are reproducible whatever other threads do. count >= the cloud's size gives all
  * indices in order, count <= 0 none.
  */

@@ -35,6 +35,10 @@ orientedInput (const Eigen::MatrixXf& points, const InputNormalization& normaliz
  * they are: mirroring keeps symmetric points symmetric). Both shapes then need symmetric
  * vertices, whatever with_symmetry says.
  *
+ * With Subsampling::SURFACE the points are drawn on the shapes' triangles instead (each
+ * taking the part of its triangle's nearest corner: sx[k] above is that corner), and the
+ * nearest sampled point to a vertex is the nearest in 3D among the samples.
+ *
  * Outliers keep the ground truth of the point they replaced. Draws from random in a fixed
  * order: whether x, then y, is mirrored (only when augmentation.mirror > 0), x's sample, y's
  * sample, x's augmentation, y's augmentation. Returns false with error set to a one-line reason

@@ -24,6 +24,8 @@ struct TrainingShape
   std::string name;
   /** \brief The vertices in the library frame, as loadDatasetShape gives them. */
   pcl::PointCloud<pcl::PointXYZ> vertices;
+  /** \brief The mesh's triangles (DatasetShape::triangles), for surface sampling. */
+  std::vector<Eigen::Vector3i> triangles;
   /** \brief Per vertex: the ground-truth row whose vertex is nearest to it (3D); its own row
    * when the vertex is a row vertex; ties go to the lowest row.
    */
