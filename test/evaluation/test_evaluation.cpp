@@ -22,6 +22,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/** \brief The mean of a cloud's points. */
+Eigen::Vector3f
+meanPoint (const pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero ();
+  for (const pcl::PointXYZ& point : cloud)
+    mean += point.getVector3fMap () / float (cloud.size ());
+  return mean;
+}
+
 using Pairs = std::vector<std::pair<std::size_t, std::size_t>>;
 
 /** \brief The pairs of a plan as dataset positions. */
@@ -466,9 +476,7 @@ TEST_F (EvaluationTest, RotationsAreProperAndYawKeepsTheUpAxis)
   DatasetShape shape;
   std::string error;
   ASSERT_TRUE (loadDatasetShape (poses_, 8, shape, error)) << error;
-  Eigen::Vector3f centroid = Eigen::Vector3f::Zero ();
-  for (const pcl::PointXYZ& point : shape.vertices)
-    centroid += point.getVector3fMap () / float (shape.vertices.size ());
+  const Eigen::Vector3f centroid = meanPoint (shape.vertices);
   EvaluationOptions options;
   for (InputRotation rotation : {InputRotation::YAW, InputRotation::SO3}) {
     options.rotation = rotation;
@@ -606,19 +614,14 @@ TEST_F (EvaluationTest, UnevenSamplesCrowdOneSide)
   DatasetShape shape;
   std::string error;
   ASSERT_TRUE (loadDatasetShape (poses_, 8, shape, error)) << error;
-  Eigen::Vector3f mesh = Eigen::Vector3f::Zero ();
-  for (const pcl::PointXYZ& point : shape.vertices)
-    mesh += point.getVector3fMap () / float (shape.vertices.size ());
+  const Eigen::Vector3f mesh = meanPoint (shape.vertices);
   EvaluationOptions options;
   options.resample = 4000;
   const auto shift = [&] (bool uneven) {
     options.density.uneven = uneven;
     EvaluationInput input;
     EXPECT_TRUE (makeEvaluationInput (shape, 8, options, input, error)) << error;
-    Eigen::Vector3f mean = Eigen::Vector3f::Zero ();
-    for (const pcl::PointXYZ& point : input.points)
-      mean += point.getVector3fMap () / float (input.points.size ());
-    return (mean - mesh).norm ();
+    return (meanPoint (input.points) - mesh).norm ();
   };
   EXPECT_LT (shift (false), 0.03f);
   EXPECT_GT (shift (true), 0.15f);
