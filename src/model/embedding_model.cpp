@@ -1,4 +1,5 @@
 #include "common/random.h"
+#include "kernels/gemm.h"
 #include <pcl/symmatch/embedding_model.h>
 
 #include <pcl/console/print.h>
@@ -11,10 +12,19 @@ namespace pcl {
 namespace symmatch {
 
 float
-EmbeddingModel::frameScore (const Eigen::MatrixXf& embeddings) const
+EmbeddingModel::frameScore (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const
 {
-  // Rows of unit length: |e - r|^2 = 2 - 2 e.r, least where the product is greatest.
-  const Eigen::VectorXf nearest = (embeddings * reference_.transpose ()).rowwise ().maxCoeff ();
+  // Rows of unit length: |e - r|^2 = 2 - 2 e.r, least where the product is greatest. The
+  // reference is taken in blocks, so that the products stay in cache.
+  constexpr Eigen::Index block = 512;
+  Eigen::VectorXf nearest = Eigen::VectorXf::Constant (embeddings.rows (), -1.0f);
+  Eigen::MatrixXf products;
+  for (Eigen::Index begin = 0; begin < reference_.rows (); begin += block) {
+    const Eigen::Index size = std::min (block, reference_.rows () - begin);
+    products.resize (embeddings.rows (), size);
+    multiply (embeddings, reference_.middleRows (begin, size).transpose (), products);
+    nearest = nearest.cwiseMax (products.rowwise ().maxCoeff ());
+  }
   return (2.0f - 2.0f * nearest.array ()).mean ();
 }
 
@@ -23,7 +33,7 @@ EmbeddingModel::embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding
                        InputTransform* transform, FrameChoice choice) const
 {
   std::vector<InputTransform> candidates;
-  if (!normalization_.candidates (points, candidates))
+  if (!normalization_.candidates (points, candidates, threads))
     return false;
   std::size_t chosen = 0;
   if (choice == FrameChoice::INPUT_AXES)
@@ -33,20 +43,26 @@ EmbeddingModel::embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding
       PCL_ERROR ("[pcl::symmatch::EmbeddingModel::embed] the model chooses frames but has no reference embeddings\n");
       return false;
     }
-    // Scores of the candidates on m points drawn by a fixed seed; false if one cannot be embedded.
+    // Scores of the candidates on m points drawn by a fixed seed, all turns in one batch (its
+    // products are larger than one small cloud's); false if they cannot be embedded.
     const auto score = [&] (const std::vector<std::size_t>& which, int m, std::uint64_t seed, std::vector<float>& out) {
       const int n = int (points.rows ());
       Random random (seed);
       const std::vector<int> picked = random.sampleWithoutReplacement (n, std::min (n, m));
-      Eigen::MatrixXf sample (Eigen::Index (picked.size ()), 3), sample_embedding;
-      for (std::size_t i = 0; i < picked.size (); ++i)
-        sample.row (Eigen::Index (i)) = points.row (picked[i]);
-      out.clear ();
-      for (std::size_t c : which) {
-        if (!network_.embed (candidates[c].apply (sample), sample_embedding, threads))
-          return false;
-        out.push_back (frameScore (sample_embedding));
+      const Eigen::Index size = Eigen::Index (picked.size ());
+      Eigen::MatrixXf sample (size, 3), batch (size * Eigen::Index (which.size ()), 3), batch_embedding;
+      for (Eigen::Index i = 0; i < size; ++i)
+        sample.row (i) = points.row (picked[std::size_t (i)]);
+      std::vector<int> offsets (1, 0);
+      for (std::size_t c = 0; c < which.size (); ++c) {
+        batch.middleRows (Eigen::Index (c) * size, size) = candidates[which[c]].apply (sample);
+        offsets.push_back (int (Eigen::Index (c + 1) * size));
       }
+      if (!network_.embed (batch, offsets, batch_embedding, threads))
+        return false;
+      out.clear ();
+      for (std::size_t c = 0; c < which.size (); ++c)
+        out.push_back (frameScore (batch_embedding.middleRows (Eigen::Index (c) * size, size)));
       return true;
     };
     std::vector<std::size_t> order (candidates.size ());

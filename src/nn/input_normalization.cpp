@@ -30,7 +30,8 @@ InputNormalization::isValid (std::string& reason) const
 }
 
 bool
-InputNormalization::candidates (const Eigen::MatrixXf& points, std::vector<InputTransform>& transforms) const
+InputNormalization::candidates (const Eigen::MatrixXf& points, std::vector<InputTransform>& transforms,
+                                 int threads) const
 {
   transforms.clear ();
   if (points.rows () == 0 || points.cols () != 3) {
@@ -62,7 +63,7 @@ InputNormalization::candidates (const Eigen::MatrixXf& points, std::vector<Input
     return true;
   }
   PrincipalFrame frame;
-  if (!computePrincipalFrame (points, frame)) {
+  if (!computePrincipalFrame (points, frame, threads)) {
     PCL_ERROR (no_extent);
     return false;
   }

@@ -21,7 +21,7 @@ namespace {
  * Equal weights when the cloud is too small to have that many neighbours.
  */
 std::vector<double>
-surfaceWeights (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud)
+surfaceWeights (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int threads)
 {
   const std::size_t n = cloud->size ();
   std::vector<double> weights (n, 1.0);
@@ -29,12 +29,16 @@ surfaceWeights (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud)
     return weights;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud (cloud);
-  std::vector<int> found;
-  std::vector<float> squared;
-  for (std::size_t i = 0; i < n; ++i) {
-    // The point itself comes first (distance 0), so k + 1 are asked for.
-    tree.nearestKSearch ((*cloud)[i], principal_frame_neighbours + 1, found, squared);
-    weights[i] = squared.empty () ? 0.0 : double (squared.back ());
+#pragma omp parallel num_threads(threads < 1 ? 1 : threads)
+  {
+    std::vector<int> found;
+    std::vector<float> squared;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < std::ptrdiff_t (n); ++i) {
+      // The point itself comes first (distance 0), so k + 1 are asked for.
+      tree.nearestKSearch ((*cloud)[std::size_t (i)], principal_frame_neighbours + 1, found, squared);
+      weights[std::size_t (i)] = squared.empty () ? 0.0 : double (squared.back ());
+    }
   }
   std::vector<double> sorted = weights;
   std::nth_element (sorted.begin (), sorted.begin () + n / 2, sorted.end ());
@@ -50,7 +54,7 @@ surfaceWeights (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud)
 }  // namespace
 
 bool
-computePrincipalFrame (const Eigen::MatrixXf& points, PrincipalFrame& frame)
+computePrincipalFrame (const Eigen::MatrixXf& points, PrincipalFrame& frame, int threads)
 {
   if (points.rows () == 0 || points.cols () != 3)
     return false;
@@ -58,7 +62,7 @@ computePrincipalFrame (const Eigen::MatrixXf& points, PrincipalFrame& frame)
   const auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
   for (Eigen::Index i = 0; i < points.rows (); i += stride)
     cloud->push_back (pcl::PointXYZ (points (i, 0), points (i, 1), points (i, 2)));
-  const std::vector<double> weights = surfaceWeights (cloud);
+  const std::vector<double> weights = surfaceWeights (cloud, threads);
 
   // Accumulate in double: a cloud far from the origin would otherwise lose its shape.
   double total = 0.0;

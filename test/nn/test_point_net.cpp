@@ -193,6 +193,34 @@ TEST (PointNet, ChunkedInferenceEqualsWholeCloudInference)
   }
 }
 
+TEST (PointNet, BatchInferenceEqualsCloudByCloudInference)
+{
+  PointNet<double> net (smallConfig ());
+  net.initialize (23);
+  Random random (24);
+  const std::vector<int> offsets{0, 5, 17, 40};
+  const MatrixT<double> points = randomMatrix<MatrixT<double>> (40, 3, random);
+  typename PointNet<double>::Tape tape;
+  useBatchStatistics (net, points, offsets, tape);
+  // In one pass and, past the chunk, cloud by cloud: each cloud pooled on its own either way.
+  for (const std::size_t chunk : {std::size_t (1) << 15, std::size_t (6)}) {
+    net.setInferenceChunk (chunk);
+    MatrixT<double> batch;
+    ASSERT_TRUE (net.embed (points, offsets, batch, 2));
+    ASSERT_EQ (batch.rows (), 40);
+    for (std::size_t b = 0; b + 1 < offsets.size (); ++b) {
+      MatrixT<double> alone;
+      const int size = offsets[b + 1] - offsets[b];
+      ASSERT_TRUE (net.embed (points.middleRows (offsets[b], size), alone, 2));
+      EXPECT_LT ((alone - batch.middleRows (offsets[b], size)).cwiseAbs ().maxCoeff (), 1e-12)
+          << "cloud " << b << ", chunk " << chunk;
+    }
+  }
+  MatrixT<double> out;
+  EXPECT_FALSE (net.embed (points, {0, 5, 5, 40}, out)) << "an empty cloud";
+  EXPECT_FALSE (net.embed (points, {0, 39}, out)) << "offsets that miss a point";
+}
+
 TEST (PointNet, EmbeddingIsPermutationEquivariantAndUnitLength)
 {
   PointNet<float> net (smallConfig ());

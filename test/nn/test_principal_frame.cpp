@@ -158,6 +158,18 @@ TEST (PrincipalFrame, LargeCloudsAreTakenAtAStride)
   EXPECT_EQ (all.centroid, part.centroid);
 }
 
+TEST (PrincipalFrame, ThreadsDoNotChangeTheFrame)
+{
+  Random random (5);
+  const Eigen::MatrixXf box = boxSurface (0.3, 1.0, 0.1, 1500, true, random);
+  PrincipalFrame one, two;
+  ASSERT_TRUE (computePrincipalFrame (box, one, 1));
+  ASSERT_TRUE (computePrincipalFrame (box, two, 2));
+  EXPECT_EQ (one.axes, two.axes);
+  EXPECT_EQ (one.centroid, two.centroid);
+  EXPECT_EQ (one.rms, two.rms);
+}
+
 TEST (PrincipalFrame, TurnsAreTheEightProperRotationsOfTheAmbiguity)
 {
   const auto& turns = principalFrameTurns ();

@@ -100,7 +100,7 @@ public:
    * does not.
    */
   float
-  frameScore (const Eigen::MatrixXf& embeddings) const;
+  frameScore (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const;
 
   /** \brief Normalises one cloud (n x 3, any position, scale and, for PRINCIPAL_FRAME, any
    * rotation) and embeds it: n x k rows of unit length. For PRINCIPAL_FRAME the candidates of

@@ -179,13 +179,30 @@ template <typename Scalar>
 bool
 PointNet<Scalar>::embed (const Matrix& points, Matrix& embedding, int threads) const
 {
-  const std::vector<int> offsets{0, int (points.rows ())};
+  return embed (points, {0, int (points.rows ())}, embedding, threads);
+}
+
+template <typename Scalar>
+bool
+PointNet<Scalar>::embed (const Matrix& points, const std::vector<int>& offsets, Matrix& embedding, int threads) const
+{
   if (!checkInput (points, offsets, false))
     return false;
   threads = threads < 1 ? 1 : threads;
   const Eigen::Index n = points.rows (), chunk = Eigen::Index (inference_chunk_);
   if (n <= chunk) {
     run (points, offsets, nullptr, embedding, threads);
+    return true;
+  }
+  if (offsets.size () > 2) {
+    // A batch larger than a chunk: cloud by cloud, each chunked as it needs.
+    embedding.resize (n, config_.embedding_size);
+    Matrix part;
+    for (std::size_t b = 0; b + 1 < offsets.size (); ++b) {
+      const Eigen::Index begin = offsets[b], size = offsets[b + 1] - offsets[b];
+      embed (Matrix (points.middleRows (begin, size)), part, threads);
+      embedding.middleRows (begin, size) = part;
+    }
     return true;
   }
   // Inference is per point but for the max-pool: pool the per-point features chunk by chunk,

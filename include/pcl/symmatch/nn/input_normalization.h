@@ -53,10 +53,11 @@ struct InputNormalization
   /** \brief The transforms this normalisation may bring points (n x 3) to the network by: one
    * for NONE and CENTROID_RMS; for PRINCIPAL_FRAME one per principalFrameTurns, in its order.
    * Returns false (PCL_ERROR) for an empty cloud, a non-finite coordinate, or (CENTROID_RMS,
-   * PRINCIPAL_FRAME) a cloud whose points all coincide.
+   * PRINCIPAL_FRAME) a cloud whose points all coincide. threads: those of the principal
+   * frame's neighbour search.
    */
   bool
-  candidates (const Eigen::MatrixXf& points, std::vector<InputTransform>& transforms) const;
+  candidates (const Eigen::MatrixXf& points, std::vector<InputTransform>& transforms, int threads = 1) const;
 
   /** \brief The normalised copy of points (n x 3) by the first of candidates (the only one but
    * for PRINCIPAL_FRAME). Returns false as candidates does.

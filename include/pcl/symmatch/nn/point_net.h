@@ -193,6 +193,14 @@ public:
   bool
   embed (const Matrix& points, Matrix& embedding, int threads = 1) const;
 
+  /** \brief Inference on a batch of clouds stacked in points (cloud b in rows offsets[b] to
+   * offsets[b + 1] - 1), each pooled on its own: the embeddings embed gives each cloud, in
+   * one pass of larger products (the frame choice's turned samples). Returns false
+   * (PCL_ERROR) on bad offsets, an empty cloud or non-finite points.
+   */
+  bool
+  embed (const Matrix& points, const std::vector<int>& offsets, Matrix& embedding, int threads = 1) const;
+
   /** \brief Points per chunk of embed (default 32768: a few hundred MB with the default
    * widths); at least 1.
    */

@@ -45,15 +45,15 @@ constexpr double principal_frame_weight_cap = 16.0;
 /** \brief Points the moments are taken over at most: a larger cloud contributes an even
  * stride of its points, which keeps the frame's cost bounded for any cloud.
  */
-constexpr int principal_frame_points = 8192;
+constexpr int principal_frame_points = 2048;
 
 /** \brief The principal frame of points (n x 3, finite). Returns false when the cloud has
  * no extent (no point, or all in one place); a cloud on a line or a plane, or with two equal
  * spreads, still gets a frame (its free axes are then any that complete it), as well
- * defined as its shape allows.
+ * defined as its shape allows. The neighbour search of the weights runs on threads.
  */
 bool
-computePrincipalFrame (const Eigen::MatrixXf& points, PrincipalFrame& frame);
+computePrincipalFrame (const Eigen::MatrixXf& points, PrincipalFrame& frame, int threads = 1);
 
 /** \brief The proper rotations of frame coordinates that second moments cannot tell apart:
  * turns by multiples of 90 degrees about y (the signs of x and z, and their order when their
