@@ -22,6 +22,7 @@ set(SYMMATCH_TEST_SUITES
   data/test_dataset data/test_surface_sampling data/test_synthetic_figure
   visualization/test_svg_plot visualization/test_correspondence_colors
   evaluation/test_geodesic_error evaluation/test_map_error evaluation/test_evaluation
+  evaluation/test_rigid_alignment
   training/test_augmentation training/test_training_shape training/test_training_pair_sampler
   training/test_training_step training/test_trainer training/test_training_run
   apps/test_command_line apps/test_apps apps/test_eval_app apps/test_train_app apps/test_bad_input_sweep)
