@@ -37,6 +37,9 @@ printUsage (const char* program)
               "  -method LIST         comma-separated: learned (default), fpfh, shot, trivial\n"
               "  -model FILE          model of the learned method (default: %s;\n"
               "                       with -task symmetry, %s)\n"
+              "  -aligned             the shapes stand as the model's training shapes did: the learned\n"
+              "                       method keeps their axes (a -frame principal model otherwise\n"
+              "                       finds each shape's frame itself)\n"
               "  -normal_radius F     normal estimation radius for fpfh and shot, as a fraction of\n"
               "                       sqrt (surface area) (default 0.03)\n"
               "  -fpfh_radius F       FPFH radius, same unit (default 0.2)\n"
@@ -174,7 +177,7 @@ main (int argc, char** argv)
       "-normal_radius", "-fpfh_radius", "-shot_radius", "-zoomout_basis", "-noise_seed", "-rotate",
       "-resample",      "-density",     "-motion_seed", "-split",         "-pairs",      "-cache",
       "-csv",           "-curve",       "-svg",         "-threads"};
-  const int status = program::parseArguments (argc, argv, program::withZoomOutOptions (options), {"-zoomout"}, 0,
+  const int status = program::parseArguments (argc, argv, program::withZoomOutOptions (options), {"-zoomout", "-aligned"}, 0,
                                               "no file arguments", printUsage, files);
   if (status >= 0)
     return status;
@@ -203,6 +206,7 @@ main (int argc, char** argv)
       !readPerturbation (argc, argv, evaluation))
     return 1;
   descriptor_options.threads = evaluation.threads = threads;
+  descriptor_options.frame_choice = find_switch (argc, argv, "-aligned") ? FrameChoice::INPUT_AXES : FrameChoice::CHOOSE;
   if (!program::readZoomOut (argc, argv, threads, evaluation.zoomout, evaluation.zoomout_options))
     return 1;
   evaluation.zoomout_options.threads = 1;  // the pairs run in parallel instead

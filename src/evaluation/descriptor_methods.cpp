@@ -92,6 +92,7 @@ describePoints (DescriptorMethod method, const pcl::PointCloud<pcl::PointXYZ>::C
   if (method == DescriptorMethod::LEARNED) {
     EmbeddingEstimation<pcl::PointXYZ, pcl::SymmatchSignature20> estimation;
     estimation.setModel (options.model);
+    estimation.setFrameChoice (options.frame_choice);
     estimation.setNumberOfThreads (unsigned (options.threads));
     estimation.setInputCloud (cloud);
     pcl::PointCloud<pcl::SymmatchSignature20> descriptors;

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <numeric>
@@ -105,8 +107,9 @@ TEST_F (AppsTest, SymmetryWritesMapAndPicture)
 TEST_F (AppsTest, SymmetryAndMatchDefaultToTheirOwnModels)
 {
   const std::string match_model = getDefaultModelPath (), symmetry_model = getDefaultSymmetryModelPath ();
+  // Two settings (SYMMATCH_DEFAULT_MODEL, SYMMATCH_SYMMETRY_MODEL), which may name one model.
   ASSERT_FALSE (symmetry_model.empty ());
-  ASSERT_NE (symmetry_model, match_model);
+  ASSERT_FALSE (match_model.empty ());
   test::RunResult result = run (SYMMETRY_APP, path ("a.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
   EXPECT_NE (result.output.find ("model " + symmetry_model + ":"), std::string::npos) << result.output;
@@ -211,4 +214,41 @@ TEST_F (AppsTest, BadInputGivesOneLineAndNonZeroExit)
 
   expectFailure (FIGURE_APP, "-points 0 " + path ("f.ply"), "-points");
   expectFailure (FIGURE_APP, "", "expected one output file");
+}
+
+TEST_F (AppsTest, CloudsWithoutAFrameGetAMapOrOneLine)
+{
+  // A line, a plane and a sphere have no unique principal axes, which the default model turns
+  // each cloud into: a map of every point, or one line of error, never a crash.
+  const auto write = [this] (const std::string& name, const std::vector<Eigen::Vector3f>& points) {
+    std::ofstream out (path (name));
+    out << "ply\nformat ascii 1.0\nelement vertex " << points.size ()
+        << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    for (const Eigen::Vector3f& p : points)
+      out << p.x () << " " << p.y () << " " << p.z () << "\n";
+  };
+  std::vector<Eigen::Vector3f> line, plane, sphere;
+  for (int i = 0; i < 200; ++i)
+    line.emplace_back (0.01f * float (i), 0.02f * float (i), 0.5f);
+  for (int i = 0; i < 400; ++i)
+    plane.emplace_back (0.05f * float (i % 20), 0.3f, 0.05f * float (i / 20));
+  for (int i = 0; i < 400; ++i) {
+    // A Fibonacci sphere: even, with no axis longer than another.
+    const float z = 1.0f - 2.0f * (float (i) + 0.5f) / 400.0f, angle = 2.39996323f * float (i);
+    sphere.emplace_back (std::sqrt (1.0f - z * z) * std::cos (angle), std::sqrt (1.0f - z * z) * std::sin (angle), z);
+  }
+  for (const auto& [name, points] : {std::make_pair ("line.ply", line), std::make_pair ("plane.ply", plane),
+                                     std::make_pair ("sphere.ply", sphere)}) {
+    write (name, points);
+    for (const auto& [program, args] :
+         {std::make_pair (MATCH_APP, path (name) + " " + path (name) + " -map " + path ("m.map")),
+          std::make_pair (SYMMETRY_APP, path (name) + " -map " + path ("m.map"))}) {
+      const test::RunResult result = run (program, args);
+      if (result.status == 0)
+        EXPECT_EQ (readMap (path ("m.map")).size (), points.size ()) << name;
+      else
+        test::expectOneLineFailure (result, name, args);
+      std::remove (path ("m.map").c_str ());
+    }
+  }
 }

@@ -245,5 +245,9 @@ TEST (EvalAppRealData, InstalledModelsOnFaustR)
   // include an asymmetric pose and a turned body, which a model never shown mirror images
   // gets wrong: the matching model scores 11.2 there, the symmetry model 3.3.
   EXPECT_LT (realDataMean (root, "-pairs 2", "| faust_r | match | learned | 2 | "), 5.0);
+  // The default model chooses each cloud's frame: turned in 3-D, its maps are as good.
+  EXPECT_LT (realDataMean (root, "-pairs 2 -rotate so3", "| faust_r so3 | match | learned | 2 | "), 5.0);
   EXPECT_LT (realDataMean (root, "-task symmetry -pairs 5", "| faust_r | symmetry | learned | 5 | "), 5.0);
+  EXPECT_LT (realDataMean (root, "-task symmetry -pairs 5 -rotate so3", "| faust_r so3 | symmetry | learned | 5 | "),
+             5.0);
 }

@@ -307,6 +307,9 @@ TEST_F (EvaluationTest, LearnedMatchAgreesWithItsParts)
   ASSERT_TRUE (options.descriptors.model) << error;
   options.methods = {DescriptorMethod::TRIVIAL, DescriptorMethod::LEARNED};
   options.descriptors.threads = options.threads = 2;
+  // The ellipsoids are the same under 4 of the principal frame's 8 turns, so a chosen turn is
+  // any of them, and two shifted copies may get two: they stand in the training shapes' axes.
+  options.descriptors.frame_choice = FrameChoice::INPUT_AXES;
   const EvaluationResult result = evaluate (poses_, options);
   ASSERT_EQ (result.variants.size (), 2u);
   const EvaluationVariant& learned = result.variants[1];

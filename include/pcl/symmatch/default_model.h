@@ -14,8 +14,8 @@ getDefaultModelPath ();
 
 /** \brief The model the symmetry program (and pcl_symmatch_eval -task symmetry) uses when
   * none is given, found as getDefaultModelPath () finds its own. It was trained with mirror
-  * images and finds left/right symmetry far better than the default model, which matches two
-  * shapes slightly better (models/README.md). Empty when it is not there.
+  * images and finds left/right symmetry far better than the default model
+  * (models/README.md). Empty when it is not there.
   */
 std::string
 getDefaultSymmetryModelPath ();

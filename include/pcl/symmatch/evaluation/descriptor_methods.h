@@ -35,6 +35,10 @@ struct DescriptorOptions
 {
   /** \brief The model of DescriptorMethod::LEARNED (20-dimensional embeddings). */
   EmbeddingModel::ConstPtr model;
+  /** \brief How a principal-frame model turns each cloud (FrameChoice::INPUT_AXES: the cloud's
+   * own axes, for data that stands as the model's training shapes did).
+   */
+  FrameChoice frame_choice = FrameChoice::CHOOSE;
   /** \brief Radius of the normals of FPFH and SHOT, times the unit. */
   double normal_radius = 0.03;
   /** \brief FPFH radius, times the unit. */
