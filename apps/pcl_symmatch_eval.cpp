@@ -206,7 +206,7 @@ main (int argc, char** argv)
       !readPerturbation (argc, argv, evaluation))
     return 1;
   descriptor_options.threads = evaluation.threads = threads;
-  descriptor_options.frame_choice = find_switch (argc, argv, "-aligned") ? FrameChoice::INPUT_AXES : FrameChoice::CHOOSE;
+  descriptor_options.frame_choice = program::readFrameChoice (argc, argv);
   if (!program::readZoomOut (argc, argv, threads, evaluation.zoomout, evaluation.zoomout_options))
     return 1;
   evaluation.zoomout_options.threads = 1;  // the pairs run in parallel instead

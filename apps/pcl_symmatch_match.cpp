@@ -88,7 +88,7 @@ main (int argc, char** argv)
   matcher.setModel (model);
   matcher.setNumberOfThreads (unsigned (threads));
   matcher.setReciprocal (find_switch (argc, argv, "-reciprocal"));
-  matcher.setFrameChoice (find_switch (argc, argv, "-aligned") ? FrameChoice::INPUT_AXES : FrameChoice::CHOOSE);
+  matcher.setFrameChoice (program::readFrameChoice (argc, argv));
   if (max_distance >= 0)
     matcher.setMaxDescriptorDistance (max_distance);
   matcher.setInputSource (source);

@@ -86,7 +86,7 @@ main (int argc, char** argv)
   symmetry.setModel (model);
   symmetry.setAxis (int (axes.find (axis_name[0])));
   symmetry.setNumberOfThreads (unsigned (threads));
-  symmetry.setFrameChoice (find_switch (argc, argv, "-aligned") ? FrameChoice::INPUT_AXES : FrameChoice::CHOOSE);
+  symmetry.setFrameChoice (program::readFrameChoice (argc, argv));
   symmetry.setInputCloud (cloud);
   pcl::Correspondences correspondences;
   std::vector<int> self_map;

@@ -55,6 +55,12 @@ readThreads (int argc, char** argv, int& threads)
   return readOption (argc, argv, "-threads", 0, threads);
 }
 
+FrameChoice
+readFrameChoice (int argc, char** argv)
+{
+  return pcl::console::find_switch (argc, argv, "-aligned") ? FrameChoice::INPUT_AXES : FrameChoice::CHOOSE;
+}
+
 double
 physicalMemoryGb ()
 {

@@ -2,6 +2,7 @@
 // The programs' command lines: checking them, reading numbers, and the options they share.
 
 #include "support/command_line.h"
+#include <pcl/symmatch/embedding_model.h>
 
 #include <pcl/console/print.h>
 
@@ -67,6 +68,12 @@ readChoice (int argc, char** argv, const char* name, const std::vector<std::stri
 /** \brief Reads -threads (0, the default: all cores); false with a one-line error. */
 bool
 readThreads (int argc, char** argv, int& threads);
+
+/** \brief -aligned: FrameChoice::INPUT_AXES (the shapes stand as the model's training shapes
+ * did), else FrameChoice::CHOOSE.
+ */
+FrameChoice
+readFrameChoice (int argc, char** argv);
 
 /** \brief This machine's physical memory in GB (GiB), for a default memory limit. */
 double
