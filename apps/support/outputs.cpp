@@ -57,6 +57,14 @@ reportError (const std::string& truth_path, const pcl::PointCloud<pcl::PointXYZ>
   const double diagonal = (high.getVector3fMap () - low.getVector3fMap ()).norm ();
   pcl::console::print_info ("mean distance to the true %s: %g (%.2f%% of the bounding-box diagonal)\n", what,
                             mean_error, 100.0 * mean_error / diagonal);
+  // Where either side says "no match" (-1), how the answers stand against the truth's.
+  const MatchAnswers answers = countMatchAnswers (map, truth);
+  if (answers.unmatched_with_partner + answers.matched_without_partner + answers.unmatched_without_partner > 0)
+    pcl::console::print_info ("matches kept: %zu, of which %.1f%% have a true match; %.1f%% of the %zu points "
+                              "that have one are matched\n",
+                              answers.matched_with_partner + answers.matched_without_partner,
+                              100.0 * answers.precision (), 100.0 * answers.recall (),
+                              answers.matched_with_partner + answers.unmatched_with_partner);
   return true;
 }
 

@@ -20,8 +20,8 @@ saveIndexMap (const std::string& path, const std::vector<int>& map, std::string&
   std::string text;
   text.reserve (8 * map.size ());
   for (std::size_t i = 0; i < map.size (); ++i) {
-    if (map[i] < 0) {
-      error = "refusing to save '" + path + "': entry " + std::to_string (i) + " is negative";
+    if (map[i] < no_match) {
+      error = "refusing to save '" + path + "': entry " + std::to_string (i) + " is negative and not -1 (no match)";
       return false;
     }
     text += std::to_string (map[i]);
@@ -49,6 +49,10 @@ loadIndexMap (const std::string& path, std::vector<int>& map, std::string& error
       return report.failAt (at, tokens.empty ()
                                     ? "empty line"
                                     : "expected one index, found " + std::to_string (tokens.size ()) + " values");
+    if (tokens[0] == "-1") {
+      entries.push_back (no_match);
+      continue;
+    }
     std::uint64_t value;
     if (!parseCount (report, at, tokens[0], "index", value))
       return false;

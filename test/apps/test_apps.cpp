@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -84,6 +85,30 @@ TEST_F (AppsTest, MatchWritesMapAndPicture)
     total += (target[map[i]].getVector3fMap () - target[i].getVector3fMap ()).norm ();
   }
   EXPECT_LT (total / 800, 0.1) << "mean distance to the true match, in figure heights";
+}
+
+TEST_F (AppsTest, UnmatchedPointsAreMinusOneInTheMap)
+{
+  // Mutual matches only: the points left out are written as -1 (the map's "no match"), and a
+  // truth that gives some points no partner is measured on the others.
+  std::vector<int> truth (800);
+  std::iota (truth.begin (), truth.end (), 0);
+  std::fill (truth.begin (), truth.begin () + 100, -1);
+  std::string error;
+  ASSERT_TRUE (saveIndexMap (path ("truth.map"), truth, error)) << error;
+  const test::RunResult result =
+      run (MATCH_APP, synthetic_model_ + "-reciprocal -truth " + path ("truth.map") + " -map " + path ("ab.map") + " " +
+                          path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  const std::vector<int> map = readMap (path ("ab.map"));
+  ASSERT_EQ (map.size (), 800u);
+  const std::size_t unmatched = std::size_t (std::count (map.begin (), map.end (), -1));
+  EXPECT_GT (unmatched, 0u);
+  EXPECT_LT (unmatched, 800u);
+  for (int j : map)
+    ASSERT_TRUE (j == -1 || (j >= 0 && j < 800)) << j;
+  EXPECT_NE (result.output.find ("matches kept: " + std::to_string (800 - unmatched)), std::string::npos)
+      << result.output;
 }
 
 TEST_F (AppsTest, SymmetryWritesMapAndPicture)

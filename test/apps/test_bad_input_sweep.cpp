@@ -214,11 +214,18 @@ TEST_F (BadInputSweep, TruthMaps)
   const std::string outputs = " -map " + output ("m.map") + " -colored " + output ("c.ply");
   const std::string pair = " -model " + input ("good.model") + " " + input ("good.ply") + " " + input ("good.ply");
   const std::vector<BadFile> maps = {{"missing", std::nullopt}, {"empty", ""},       {"junk", junk ()},
-                                     {"short", "0\n1\n2\n"},    {"nan", "nan\n"},    {"negative", "-1\n"},
+                                     {"short", "0\n1\n2\n"},    {"nan", "nan\n"},    {"negative", "-2\n"},
                                      {"beyond", [] {
                                         std::string map;
                                         for (int i = 0; i < 60; ++i)
                                           map += std::to_string (i + 100) + "\n";
+                                        return map;
+                                      }()},
+                                     // -1 is "no match": a truth of only -1 leaves nothing to measure.
+                                     {"no_match", [] {
+                                        std::string map;
+                                        for (int i = 0; i < 60; ++i)
+                                          map += "-1\n";
                                         return map;
                                       }()}};
   for (const BadFile& bad : maps) {
@@ -328,7 +335,7 @@ TEST_F (BadInputSweep, WrongFlagValues)
       expectRefused (EVAL_APP, flag + " '" + value + "'" + folder + "-method trivial,fpfh,shot -csv " + output ("e.csv"),
                      flag);
     for (const std::string flag : {"-lr", "-gamma", "-tau", "-k", "-pairs", "-points", "-iterations", "-minutes",
-                                   "-comm_rows", "-noise", "-outliers", "-scale", "-rotation", "-mirror",
+                                   "-comm_rows", "-noise", "-outliers", "-scale", "-rotation", "-mirror", "-partial",
                                    "-validate_every",
                                    "-checkpoint_every", "-seed", "-threads", "-memory_limit"})
       expectRefused (TRAIN_APP, flag + " '" + value + "'" + folder + output ("t.model"), flag);

@@ -29,6 +29,28 @@ TEST_F (ShapeIoTest, IndexMapRoundTrips)
   }
 }
 
+TEST_F (ShapeIoTest, NoMatchEntriesRoundTrip)
+{
+  // -1: a point with no match (a partial target lacks its partner), even every point.
+  for (const std::vector<int>& map : {std::vector<int>{3, -1, 0, -1}, std::vector<int>{-1, -1, -1}}) {
+    std::string error;
+    ASSERT_TRUE (saveIndexMap (path ("m.txt"), map, error)) << error;
+    std::vector<int> loaded;
+    ASSERT_TRUE (loadIndexMap (path ("m.txt"), loaded, error)) << error;
+    EXPECT_EQ (map, loaded);
+  }
+  EXPECT_EQ ("-1\n-1\n-1\n", readBytes (path ("m.txt")));
+  writeFile (path ("t.txt"), " -1 \r\n2");
+  std::vector<int> loaded;
+  std::string error;
+  ASSERT_TRUE (loadIndexMap (path ("t.txt"), loaded, error)) << error;
+  EXPECT_EQ ((std::vector<int>{-1, 2}), loaded);
+  for (const std::string text : {"-01\n", "- 1\n", "-1-1\n", "--1\n"}) {
+    writeFile (path ("bad.txt"), text);
+    EXPECT_FALSE (loadIndexMap (path ("bad.txt"), loaded, error)) << text;
+  }
+}
+
 TEST_F (ShapeIoTest, MalformedIndexMapsAreRejected)
 {
   const std::vector<std::pair<std::string, std::string>> cases = {
@@ -68,7 +90,7 @@ TEST_F (ShapeIoTest, UnloadableIndexMapsAreNotSaved)
   ASSERT_TRUE (saveIndexMap (path ("m.txt"), {1, 2}, error)) << error;
   EXPECT_FALSE (saveIndexMap (path ("m.txt"), {}, error));
   EXPECT_MENTIONS (error, "empty");
-  EXPECT_FALSE (saveIndexMap (path ("m.txt"), {1, -1, 2}, error));
+  EXPECT_FALSE (saveIndexMap (path ("m.txt"), {1, -2, 2}, error));  // -1 is no match; -2 nothing
   EXPECT_MENTIONS (error, "entry 1 is negative");
   EXPECT_EQ ("1\n2\n", readBytes (path ("m.txt")));
   EXPECT_FALSE (directory_.hasTemporaryFiles ());

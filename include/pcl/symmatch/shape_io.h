@@ -58,18 +58,21 @@ loadMesh (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& vertices, std
 bool
 saveColoredPly (const std::string& path, const pcl::PointCloud<pcl::PointXYZRGB>& cloud, std::string& error);
 
+/** \brief The entry of an index map for a point that has no match (doc/file_formats.md). */
+constexpr int no_match = -1;
+
 /** \brief Writes an index map as text, atomically: line i holds map[i], a 0-based index in
- * decimal, and every line ends with '\n'. Refuses an empty map and negative entries
- * (loadIndexMap could not read them back). Returns false with error set to a one-line
- * reason; path is then left as it was.
+ * decimal or -1 (no_match), and every line ends with '\n'. Refuses an empty map and other
+ * negative entries (loadIndexMap could not read them back). Returns false with error set to
+ * a one-line reason; path is then left as it was.
  */
 bool
 saveIndexMap (const std::string& path, const std::vector<int>& map, std::string& error);
 
-/** \brief Reads an index map written by saveIndexMap: one non-negative decimal integer per
- * line, optional spaces or tabs around it, '\n' or "\r\n" line ends, the last line end
- * optional. Refuses empty files, empty lines, signs, non-digits, extra tokens and values
- * beyond INT_MAX. Returns false with error set to a one-line reason; map is then left
+/** \brief Reads an index map written by saveIndexMap: one non-negative decimal integer or
+ * -1 (no_match) per line, optional spaces or tabs around it, '\n' or "\r\n" line ends, the
+ * last line end optional. Refuses empty files, empty lines, other signs, non-digits, extra
+ * tokens and values beyond INT_MAX. Returns false with error set to a one-line reason; map is then left
  * unchanged.
  */
 bool
