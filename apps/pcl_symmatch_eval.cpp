@@ -55,7 +55,10 @@ printUsage (const char* program)
               "                       ZoomOut refines resampled inputs on their cloud Laplacian\n"
               "  -density D           uniform (default) or uneven: with -resample, a density 10x higher one\n"
               "                       RMS radius ahead of the centroid than behind it, along a random direction\n"
-              "  -motion_seed N       base seed of the rotations, translations and samples (default 0)\n"
+              "  -partial P           none (default), cuts, two_cuts or holes: each source is only the part of\n"
+              "                       it that one or two random planes keep (50-90 %% of its surface), or\n"
+              "                       without 3 to 5 balls (10-40 %%); targets stay whole (match only)\n"
+              "  -motion_seed N       base seed of the rotations, translations, samples and cuts (default 0)\n"
               "  -split S             test (default) or train: the shapes evaluated\n"
               "  -pairs N             only N of the pairs (or shapes), evenly spread over the list\n"
               "  -cache DIR           keep each test shape's geodesic distances in DIR\n"
@@ -105,16 +108,17 @@ readMethods (const std::string& list, std::vector<DescriptorMethod>& methods)
   return true;
 }
 
-/** \brief Reads -rotate, -resample, -density and -motion_seed into evaluation; false with a
- * one-line error.
+/** \brief Reads -rotate, -resample, -density, -partial and -motion_seed into evaluation
+ * (whose task is set); false with a one-line error.
  */
 bool
 readPerturbation (int argc, char** argv, EvaluationOptions& evaluation)
 {
-  std::string rotation = "none", density = "uniform";
+  std::string rotation = "none", density = "uniform", partial = "none";
   int resample = 0, motion_seed = 0;
   if (!program::readChoice (argc, argv, "-rotate", {"none", "yaw", "so3"}, rotation) ||
       !program::readChoice (argc, argv, "-density", {"uniform", "uneven"}, density) ||
+      !program::readChoice (argc, argv, "-partial", {"none", "cuts", "two_cuts", "holes"}, partial) ||
       !program::readOption (argc, argv, "-resample", 0, int (max_evaluation_samples), resample) ||
       !program::readOption (argc, argv, "-motion_seed", 0, motion_seed))
     return false;
@@ -123,6 +127,7 @@ readPerturbation (int argc, char** argv, EvaluationOptions& evaluation)
     return false;
   }
   parseInputRotation (rotation, evaluation.rotation);
+  parsePartialKind (partial, evaluation.partial);
   evaluation.resample = std::size_t (resample);
   evaluation.density.uneven = density == "uneven";
   evaluation.motion_seed = std::uint64_t (motion_seed);
@@ -176,7 +181,7 @@ main (int argc, char** argv)
       "-data",          "-dataset",     "-folder",      "-task",          "-method",     "-model",
       "-normal_radius", "-fpfh_radius", "-shot_radius", "-zoomout_basis", "-noise_seed", "-rotate",
       "-resample",      "-density",     "-motion_seed", "-split",         "-pairs",      "-cache",
-      "-csv",           "-curve",       "-svg",         "-threads"};
+      "-csv",           "-curve",       "-svg",         "-threads",       "-partial"};
   const int status = program::parseArguments (argc, argv, program::withZoomOutOptions (options), {"-zoomout", "-aligned"}, 0,
                                               "no file arguments", printUsage, files);
   if (status >= 0)
@@ -189,6 +194,7 @@ main (int argc, char** argv)
       !program::readChoice (argc, argv, "-split", {"test", "train"}, split) ||
       !program::readChoice (argc, argv, "-zoomout_basis", {"mesh", "cloud"}, basis_kind))
     return 1;
+  evaluation.task = task == "symmetry" ? EvaluationTask::SYMMETRY : EvaluationTask::MATCH;
   std::string model_path = task == "symmetry" ? getDefaultSymmetryModelPath () : getDefaultModelPath ();
   parse_argument (argc, argv, "-method", method_list);
   parse_argument (argc, argv, "-model", model_path);
@@ -242,13 +248,12 @@ main (int argc, char** argv)
   evaluation.noisy = dataset_name == "faust_n";
   evaluation.noise_seed = std::uint64_t (noise_seed);
   evaluation.mesh_basis = basis_kind == "mesh";
-  if ((evaluation.noisy || evaluation.resample > 0) && evaluation.zoomout &&
-      find_argument (argc, argv, "-zoomout_basis") >= 0 && evaluation.mesh_basis) {
+  if ((evaluation.noisy || evaluation.resample > 0 || evaluation.partial != PartialKind::NONE) &&
+      evaluation.zoomout && find_argument (argc, argv, "-zoomout_basis") >= 0 && evaluation.mesh_basis) {
     print_error ("%s inputs are clouds: their ZoomOut uses the cloud Laplacian\n",
-                 evaluation.noisy ? "faust_n's" : "resampled");
+                 evaluation.noisy ? "faust_n's" : evaluation.resample > 0 ? "resampled" : "partial");
     return 1;
   }
-  evaluation.task = task == "symmetry" ? EvaluationTask::SYMMETRY : EvaluationTask::MATCH;
   const bool symmetry = evaluation.task == EvaluationTask::SYMMETRY;
   EvaluationPlan plan;
   if (!planEvaluation (dataset, evaluation.task, split == "train", std::size_t (pair_limit), plan, error)) {

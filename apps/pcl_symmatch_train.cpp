@@ -73,6 +73,8 @@ printUsage (const char* program)
               "                        not with -frame principal)\n"
               "  -mirror F             probability that a cloud is its shape's mirror image, its ground\n"
               "                        truth carried over by the symmetry (needs it; default 0: off)\n"
+              "  -partial F            probability that a pair's first cloud is a partial shape (cut by\n"
+              "                        one or two planes, or holed by balls; default 0: off)\n"
               "  -validation_shapes N  the last N training shapes are held out for validation (default 8)\n"
               "  -validation_pairs N   validation pairs (default 20)\n"
               "  -validation_rows N    ground-truth rows measured per pair (default 1000)\n"
@@ -134,6 +136,7 @@ readSettings (int argc, char** argv, Settings& settings)
                                                "-rotation",
                                                "-frame",
                                                "-mirror",
+                                               "-partial",
                                                "-uneven",
                                                "-validation_shapes",
                                                "-validation_pairs",
@@ -198,6 +201,7 @@ readSettings (int argc, char** argv, Settings& settings)
       !program::readOption (argc, argv, "-scale", 0.0, options.augmentation.scale) ||
       !program::readOption (argc, argv, "-rotation", 0.0, options.augmentation.rotation) ||
       !program::readOption (argc, argv, "-mirror", 0.0, options.augmentation.mirror) ||
+      !program::readOption (argc, argv, "-partial", 0.0, 1.0, options.augmentation.partial) ||
       !program::readOption (argc, argv, "-uneven", 0.0, options.augmentation.uneven))
     return 1;
   int iterations = 10000, comm_rows = 256, validate_every = 250, checkpoint_every = 100, seed = 1;

@@ -22,7 +22,7 @@ set(SYMMATCH_FEATURES_SOURCES features/point_types.cpp features/embedding_estima
 set(SYMMATCH_IO_SOURCES io/shape_io.cpp io/reader_support.cpp io/pcd.cpp io/ply.cpp io/obj_off.cpp io/index_map.cpp)
 set(SYMMATCH_GEOMETRY_SOURCES geometry/geodesic_distance.cpp geometry/laplace_beltrami.cpp)
 set(SYMMATCH_MATCHING_SOURCES matching/nearest_rows.cpp matching/zoomout.cpp)
-set(SYMMATCH_DATA_SOURCES data/dataset.cpp data/surface_sampling.cpp data/synthetic_figure.cpp)
+set(SYMMATCH_DATA_SOURCES data/dataset.cpp data/partial_shape.cpp data/surface_sampling.cpp data/synthetic_figure.cpp)
 set(SYMMATCH_VISUALIZATION_SOURCES visualization/svg_plot.cpp visualization/correspondence_colors.cpp)
 set(SYMMATCH_EVALUATION_SOURCES evaluation/geodesic_error.cpp evaluation/map_error.cpp evaluation/descriptor_methods.cpp
   evaluation/evaluation.cpp evaluation/rigid_alignment.cpp)

@@ -19,10 +19,10 @@ set(SYMMATCH_TEST_SUITES
   io/test_shape_io io/test_pcd io/test_ply io/test_obj_off io/test_index_map
   geometry/test_geodesic_distance geometry/test_laplace_beltrami
   matching/test_nearest_rows matching/test_zoomout
-  data/test_dataset data/test_surface_sampling data/test_synthetic_figure
+  data/test_dataset data/test_partial_shape data/test_surface_sampling data/test_synthetic_figure
   visualization/test_svg_plot visualization/test_correspondence_colors
   evaluation/test_geodesic_error evaluation/test_map_error evaluation/test_evaluation
-  evaluation/test_rigid_alignment
+  evaluation/test_partial_evaluation evaluation/test_rigid_alignment
   training/test_augmentation training/test_training_shape training/test_training_pair_sampler
   training/test_training_step training/test_trainer training/test_training_run
   apps/test_command_line apps/test_apps apps/test_eval_app apps/test_train_app apps/test_bad_input_sweep)
@@ -90,6 +90,10 @@ symmatch_expect_failure(match_bad_zoomout_k1 "-zoomout_k1 (5) must be at least -
   $<TARGET_FILE:pcl_symmatch_match> -zoomout -zoomout_k1 5 a.ply b.ply)
 symmatch_expect_failure(eval_bad_rotate "-rotate must be none, yaw or so3, not 'roll'"
   $<TARGET_FILE:pcl_symmatch_eval> -rotate roll)
+symmatch_expect_failure(eval_bad_partial "-partial must be none, cuts, two_cuts or holes, not 'slices'"
+  $<TARGET_FILE:pcl_symmatch_eval> -partial slices)
+symmatch_expect_failure(eval_partial_symmetry "partial shapes are evaluated for matching only"
+  $<TARGET_FILE:pcl_symmatch_eval> -task symmetry -partial cuts)
 symmatch_expect_failure(eval_density_without_resample "-density needs -resample N"
   $<TARGET_FILE:pcl_symmatch_eval> -density uneven)
 symmatch_expect_failure(symmetry_bad_zoomout_step "-zoomout_step must be at least 1"

@@ -14,26 +14,12 @@ namespace pcl {
 namespace symmatch {
 
 bool
-sampleSurface (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles,
-               std::size_t count, const SurfaceDensity& density, Random& random, SurfaceSamples& out,
-               std::string& error)
+triangleMeasures (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles,
+                  std::vector<double>& areas, std::vector<Eigen::Vector3d>& centroids, std::string& error)
 {
-  if (count == 0) {
-    error = "no samples asked of the surface";
-    return false;
-  }
-  if (triangles.empty ()) {
-    error = "the mesh has no triangles to sample";
-    return false;
-  }
-  if (!(density.ratio >= 1.0) || !std::isfinite (density.ratio)) {
-    error = "the density ratio must be a finite number of at least 1, not " + std::to_string (density.ratio);
-    return false;
-  }
   const int n = int (vertices.size ());
-  std::vector<double> areas (triangles.size ());
-  std::vector<Eigen::Vector3d> centroids (triangles.size ());
-  double total = 0.0;
+  std::vector<double> out_areas (triangles.size ());
+  std::vector<Eigen::Vector3d> out_centroids (triangles.size ());
   for (std::size_t t = 0; t < triangles.size (); ++t) {
     for (int k = 0; k < 3; ++k) {
       const int v = triangles[t][k];
@@ -50,10 +36,36 @@ sampleSurface (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector
     const Eigen::Vector3d a = vertices[triangles[t][0]].getVector3fMap ().cast<double> ();
     const Eigen::Vector3d b = vertices[triangles[t][1]].getVector3fMap ().cast<double> ();
     const Eigen::Vector3d c = vertices[triangles[t][2]].getVector3fMap ().cast<double> ();
-    areas[t] = 0.5 * (b - a).cross (c - a).norm ();
-    centroids[t] = (a + b + c) / 3.0;
-    total += areas[t];
+    out_areas[t] = 0.5 * (b - a).cross (c - a).norm ();
+    out_centroids[t] = (a + b + c) / 3.0;
   }
+  areas = std::move (out_areas);
+  centroids = std::move (out_centroids);
+  return true;
+}
+
+bool
+sampleSurface (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles,
+               std::size_t count, const SurfaceDensity& density, Random& random, SurfaceSamples& out,
+               std::string& error)
+{
+  if (count == 0) {
+    error = "no samples asked of the surface";
+    return false;
+  }
+  if (triangles.empty ()) {
+    error = "the mesh has no triangles to sample";
+    return false;
+  }
+  if (!(density.ratio >= 1.0) || !std::isfinite (density.ratio)) {
+    error = "the density ratio must be a finite number of at least 1, not " + std::to_string (density.ratio);
+    return false;
+  }
+  std::vector<double> areas;
+  std::vector<Eigen::Vector3d> centroids;
+  if (!triangleMeasures (vertices, triangles, areas, centroids, error))
+    return false;
+  const double total = std::accumulate (areas.begin (), areas.end (), 0.0);
   if (!(total > 0.0) || !std::isfinite (total)) {
     error = "the surface has no area to sample";
     return false;

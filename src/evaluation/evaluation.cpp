@@ -40,6 +40,23 @@ struct Shape
   Cloud::Ptr cloud;   // input.points, as the methods take them
   double unit = 1.0;  // sqrt (surface area) of the clean mesh
   LaplacianBasis basis;
+  /** \brief With partial sources, the shape's input as a source: the part of it the region
+   * keeps (partial_cloud empty when the shape is no source or sources are whole).
+   */
+  EvaluationInput partial_input;
+  Cloud::Ptr partial_cloud;
+  LaplacianBasis partial_basis;
+
+  const EvaluationInput&
+  sourceInput () const
+  {
+    return partial_cloud ? partial_input : input;
+  }
+  const LaplacianBasis&
+  sourceBasis () const
+  {
+    return partial_cloud ? partial_basis : basis;
+  }
 };
 
 double
@@ -108,23 +125,63 @@ loadShapes (const DatasetDescription& dataset, const EvaluationPlan& plan, const
     }
     shape.cloud = std::make_shared<Cloud> (shape.input.points);
     shape.unit = std::sqrt (surfaceArea (shape.mesh.vertices, shape.mesh.triangles));
+    const bool source = std::any_of (plan.pairs.begin (), plan.pairs.end (),
+                                     [i] (const EvaluationPair& pair) { return pair.source == i; });
+    if (options.partial != PartialKind::NONE && source) {
+      if (!makeEvaluationInput (shape.mesh, plan.shapes[i], options, shape.partial_input, error, true)) {
+        error = "shape " + shape.mesh.name + " (partial): " + error;
+        return false;
+      }
+      shape.partial_cloud = std::make_shared<Cloud> (shape.partial_input.points);
+    }
   }
   return true;
 }
 
-/** \brief The descriptors of a shape's input, or of its mirror image. */
+/** \brief The descriptors of a shape's input (its partial one, with partial), or of its
+ * mirror image. Descriptor radii are of the whole shape's size: the baselines are given what
+ * a partial input alone would not tell them.
+ */
 bool
-describeShape (DescriptorMethod method, const Shape& shape, bool mirror, const DescriptorOptions& options,
+describeShape (DescriptorMethod method, const Shape& shape, bool mirror, bool partial, const DescriptorOptions& options,
                Eigen::MatrixXf& rows, std::string& error)
 {
+  const Cloud::Ptr& cloud = partial ? shape.partial_cloud : shape.cloud;
   if (!mirror)
-    return describePoints (method, shape.cloud, shape.unit, options, rows, error);
+    return describePoints (method, cloud, shape.unit, options, rows, error);
   const auto reflected = std::make_shared<Cloud> ();
-  if (!reflectThroughCentroid (*shape.cloud, 0, *reflected)) {
+  if (!reflectThroughCentroid (*cloud, 0, *reflected)) {
     error = "the cloud has no finite point";
     return false;
   }
   return describePoints (method, reflected, shape.unit, options, rows, error);
+}
+
+/** \brief input without the points region does not contain (by their positions before
+ * noise and motion, which come after), its measured points renumbered.
+ */
+bool
+keepRegion (const PartialRegion& region, EvaluationInput& input, std::string& error)
+{
+  EvaluationInput out;
+  std::vector<int> position (input.points.size (), -1);
+  for (std::size_t i = 0; i < input.points.size (); ++i)
+    if (region.contains (input.points[i].getVector3fMap ())) {
+      position[i] = int (out.points.size ());
+      out.points.push_back (input.points[i]);
+      out.vertex.push_back (input.vertex[i]);
+    }
+  for (std::size_t k = 0; k < input.measured.size (); ++k)
+    if (position[input.measured[k]] >= 0) {
+      out.measured.push_back (position[input.measured[k]]);
+      out.measured_rows.push_back (input.measured_rows[k]);
+    }
+  if (out.measured.empty ()) {
+    error = "the partial region keeps no measured point";
+    return false;
+  }
+  input = std::move (out);
+  return true;
 }
 
 /** \brief The errors of map (from source's input points to target's) at source's measured
@@ -198,6 +255,8 @@ checkPerturbation (const EvaluationOptions& options, std::string& error)
             std::to_string (max_evaluation_samples) + " an evaluation takes";
   else if (!(options.density.ratio >= 1.0) || !std::isfinite (options.density.ratio))
     error = "the density ratio must be a finite number of at least 1";
+  else if (options.partial != PartialKind::NONE && options.task == EvaluationTask::SYMMETRY)
+    error = "partial shapes are evaluated for matching only";
   else
     return true;
   return false;
@@ -211,6 +270,8 @@ perturbationLabel (const EvaluationOptions& options)
     label += " " + inputRotationName (options.rotation);
   if (options.resample > 0)
     label += " resample " + std::to_string (options.resample) + (options.density.uneven ? " uneven" : "");
+  if (options.partial != PartialKind::NONE)
+    label += " partial " + partialKindName (options.partial);
   if (!label.empty () && options.motion_seed != 0)
     label += " seed " + std::to_string (options.motion_seed);
   return label;
@@ -218,14 +279,15 @@ perturbationLabel (const EvaluationOptions& options)
 
 bool
 makeEvaluationInput (const DatasetShape& shape, std::size_t shape_index, const EvaluationOptions& options,
-                     EvaluationInput& input, std::string& error)
+                     EvaluationInput& input, std::string& error, bool as_source)
 {
   if (!checkPerturbation (options, error))
     return false;
-  // One stream each for the samples and the motion, so that either stays the same whatever
-  // the other options are.
+  // One stream each for the samples, the motion and the partial region, so that each stays
+  // the same whatever the other options are.
   Random shape_random (motionSeed (options.motion_seed, shape_index));
-  Random sampling_random (shape_random.next ()), motion_random (shape_random.next ());
+  Random sampling_random (shape_random.next ()), motion_random (shape_random.next ()),
+      partial_random (shape_random.next ());
   EvaluationInput out;
   if (options.resample > 0) {
     const std::vector<int> row_of_vertex = rowOfVertex (shape);
@@ -255,6 +317,12 @@ makeEvaluationInput (const DatasetShape& shape, std::size_t shape_index, const E
   if (out.points.empty ()) {
     error = "no points to give the methods";
     return false;
+  }
+  if (as_source && options.partial != PartialKind::NONE) {
+    PartialRegion region;
+    if (!drawPartialRegion (shape.vertices, shape.triangles, options.partial, partial_random, region, error) ||
+        !keepRegion (region, out, error))
+      return false;
   }
   if (options.noisy)
     addGaussianNoise (out.points, faustNoiseSigma (shape.vertices), noiseSeed (options.noise_seed, shape_index));
@@ -400,17 +468,21 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
 
   // What every method needs of each shape: descriptors (and a basis). descriptors[m][s]:
   // method m on shape s; for symmetry, mirror_descriptors on its mirror.
-  std::vector<std::vector<Eigen::MatrixXf>> descriptors (methods.size ()), mirror_descriptors (methods.size ());
+  std::vector<std::vector<Eigen::MatrixXf>> descriptors (methods.size ()), mirror_descriptors (methods.size ()),
+      partial_descriptors (methods.size ());
   out.describe_seconds.assign (methods.size (), 0.0);
   report ("shape descriptors", 0, methods.size () * shapes.size ());
   for (std::size_t m = 0; m < methods.size (); ++m) {
     descriptors[m].resize (shapes.size ());
     mirror_descriptors[m].resize (symmetry ? shapes.size () : 0);
+    partial_descriptors[m].resize (shapes.size ());
     for (std::size_t s = 0; s < shapes.size (); ++s) {
       const Clock::time_point start = Clock::now ();
-      if (!describeShape (methods[m], shapes[s], false, options.descriptors, descriptors[m][s], error) ||
+      if (!describeShape (methods[m], shapes[s], false, false, options.descriptors, descriptors[m][s], error) ||
           (symmetry &&
-           !describeShape (methods[m], shapes[s], true, options.descriptors, mirror_descriptors[m][s], error))) {
+           !describeShape (methods[m], shapes[s], true, false, options.descriptors, mirror_descriptors[m][s], error)) ||
+          (shapes[s].partial_cloud && !describeShape (methods[m], shapes[s], false, true, options.descriptors,
+                                                      partial_descriptors[m][s], error))) {
         error = descriptorMethodName (methods[m]) + ", shape " + shapes[s].mesh.name + ": " + error;
         return false;
       }
@@ -419,14 +491,17 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
     }
   }
   if (options.zoomout) {
-    // A rigid motion keeps the mesh Laplacian; noisy or resampled inputs are clouds.
-    const bool mesh_basis = options.mesh_basis && !options.noisy && options.resample == 0;
+    // A rigid motion keeps the mesh Laplacian; noisy, resampled or partial inputs are clouds.
+    const bool mesh_basis =
+        options.mesh_basis && !options.noisy && options.resample == 0 && options.partial == PartialKind::NONE;
     const std::string stage = std::string (mesh_basis ? "mesh" : "cloud") + " Laplacian bases";
     report (stage, 0, shapes.size ());
     for (std::size_t s = 0; s < shapes.size (); ++s) {
       const Clock::time_point start = Clock::now ();
       if (!computeShapeBasis (*shapes[s].cloud, mesh_basis ? shapes[s].mesh.triangles : std::vector<Eigen::Vector3i> (),
-                              options.zoomout_options.k_end, shapes[s].basis, error)) {
+                              options.zoomout_options.k_end, shapes[s].basis, error) ||
+          (shapes[s].partial_cloud && !computeShapeBasis (*shapes[s].partial_cloud, {}, options.zoomout_options.k_end,
+                                                          shapes[s].partial_basis, error))) {
         error = "shape " + shapes[s].mesh.name + ": " + error;
         return false;
       }
@@ -490,16 +565,19 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
       std::string job_error;
       const Clock::time_point job_start = Clock::now ();
       std::vector<int> map;
-      nearestRows (descriptors[m][jobs[j].source], symmetry ? mirror_descriptors[m][t] : descriptors[m][t], map);
+      const Eigen::MatrixXf& from =
+          source.partial_cloud ? partial_descriptors[m][jobs[j].source] : descriptors[m][jobs[j].source];
+      nearestRows (from, symmetry ? mirror_descriptors[m][t] : descriptors[m][t], map);
       for (std::size_t v = 0; v < variants.size (); ++v) {
         if (variants[v].method != m)
           continue;
         std::vector<float>& errors = job_errors[j * variants.size () + v];
         // The refined variant follows the raw one: it refines the map the raw one measured.
-        const bool refined =
-            !variants[v].zoomout || zoomOut (source.basis, shapes[t].basis, options.zoomout_options, map, job_error);
+        const bool refined = !variants[v].zoomout ||
+                             zoomOut (source.sourceBasis (), shapes[t].basis, options.zoomout_options, map, job_error);
         const double job_seconds = secondsSince (job_start);
-        if (!refined || !measurePair (measure, map, source.input, shapes[t].input, truth_rows, errors, job_error)) {
+        if (!refined ||
+            !measurePair (measure, map, source.sourceInput (), shapes[t].input, truth_rows, errors, job_error)) {
 #pragma omp critical
           if (failure.empty ())
             failure = source.mesh.name + " -> " + target.name + ": " + job_error;
@@ -523,7 +601,8 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
 
   // What a user waits for one pair: both shapes described (and their bases), then matched
   // (and refined); descriptors and bases use all threads, matching one.
-  const double shapes_per_job = symmetry ? 1.0 : 2.0;
+  // With partial sources every shape was described whole and partial: one of each per pair.
+  const double shapes_per_job = symmetry || options.partial != PartialKind::NONE ? 1.0 : 2.0;
   for (std::size_t v = 0; v < variants.size (); ++v) {
     EvaluationVariant& variant = variants[v];
     std::vector<float> errors;

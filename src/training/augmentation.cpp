@@ -61,6 +61,10 @@ checkAugmentation (const AugmentationOptions& options, std::string& error)
     error = "uneven density probability must be in [0, 1], not " + std::to_string (options.uneven);
     return false;
   }
+  if (!(options.partial >= 0 && options.partial <= 1)) {
+    error = "partial cloud probability must be in [0, 1], not " + std::to_string (options.partial);
+    return false;
+  }
   if (options.uneven > 0 && options.subsampling != Subsampling::SURFACE) {
     error = "uneven density needs surface subsampling";
     return false;

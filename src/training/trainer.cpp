@@ -69,8 +69,9 @@ TrainerOptions::describe () const
          (augmentation.subsampling == Subsampling::SURFACE ? ", uneven " + formatNumber (augmentation.uneven) : "") +
          ", noise " + formatNumber (augmentation.noise) + ", outliers " + formatNumber (augmentation.outliers) +
          ", scale " + formatNumber (augmentation.scale) + ", rotation " + formatNumber (augmentation.rotation) +
-         ", mirror " + formatNumber (augmentation.mirror) + ", seed " + std::to_string (seed) + ", threads " +
-         std::to_string (threads);
+         ", mirror " + formatNumber (augmentation.mirror) +
+         (augmentation.partial > 0 ? ", partial " + formatNumber (augmentation.partial) : "") + ", seed " +
+         std::to_string (seed) + ", threads " + std::to_string (threads);
 }
 
 bool
@@ -148,6 +149,12 @@ Trainer::setShapes (std::vector<TrainingShape> shapes, std::string& error)
         error = (needsSymmetry () ? std::string ("objective ") + objectiveName (options_.loss.objective)
                                   : std::string ("mirror augmentation")) +
                 " needs symmetry ground truth, and shape " + shape.name + " has none";
+        return false;
+      }
+  if (options_.augmentation.partial > 0)
+    for (const TrainingShape& shape : shapes)
+      if (shape.triangles.empty ()) {
+        error = "partial clouds are cut from the shapes' surfaces, and shape " + shape.name + " has no triangles";
         return false;
       }
   if (options_.augmentation.rotation > 0 &&

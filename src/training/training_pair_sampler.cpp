@@ -1,4 +1,5 @@
 #include "common/random.h"
+#include <pcl/symmatch/data/partial_shape.h>
 #include <pcl/symmatch/data/surface_sampling.h>
 #include <pcl/symmatch/training/training_pair_sampler.h>
 
@@ -105,23 +106,49 @@ private:
 /** The points of one training cloud of shape, clean, and per point the vertex whose part it
  * takes: sampled vertices, or (Subsampling::SURFACE) points on the triangles, each taking
  * the part of its triangle's nearest corner, with an uneven density with probability
- * augmentation.uneven (drawn only then, so that other runs keep their random stream).
+ * augmentation.uneven (drawn only then, so that other runs keep their random stream). With
+ * a region, only the vertices it contains (or the triangles whose centroids it contains).
  */
 bool
-drawPoints (const TrainingShape& shape, int count, const AugmentationOptions& augmentation, Random& random,
-            pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<int>& parts, std::string& error)
+drawPoints (const TrainingShape& shape, int count, const AugmentationOptions& augmentation, const PartialRegion* region,
+            Random& random, pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<int>& parts, std::string& error)
 {
   if (augmentation.subsampling != Subsampling::SURFACE) {
-    parts = subsample (shape.vertices, count, augmentation.subsampling, random);
+    std::vector<int> kept;  // the vertices drawn from, all of them without a region
+    pcl::PointCloud<pcl::PointXYZ> pool;
+    for (std::size_t v = 0; v < shape.vertices.size (); ++v)
+      if (region && region->contains (shape.vertices[v].getVector3fMap ())) {
+        kept.push_back (int (v));
+        pool.push_back (shape.vertices[v]);
+      }
+    parts = subsample (region ? pool : shape.vertices, count, augmentation.subsampling, random);
     cloud.clear ();
-    for (int v : parts)
+    for (int& v : parts) {
+      if (region)
+        v = kept[std::size_t (v)];
       cloud.push_back (shape.vertices[std::size_t (v)]);
+    }
+    if (cloud.empty ()) {
+      error = "shape '" + shape.name + "': the partial region keeps no vertex";
+      return false;
+    }
     return true;
   }
   SurfaceDensity density;
   density.uneven = augmentation.uneven > 0 && random.uniform () < augmentation.uneven;
+  std::vector<Eigen::Vector3i> triangles;
+  if (region)
+    for (const Eigen::Vector3i& t : shape.triangles) {
+      const Eigen::Vector3f centroid =
+          (shape.vertices[t[0]].getVector3fMap () + shape.vertices[t[1]].getVector3fMap () +
+           shape.vertices[t[2]].getVector3fMap ()) /
+          3.0f;
+      if (region->contains (centroid))
+        triangles.push_back (t);
+    }
   SurfaceSamples samples;
-  if (!sampleSurface (shape.vertices, shape.triangles, std::size_t (count), density, random, samples, error)) {
+  if (!sampleSurface (shape.vertices, region ? triangles : shape.triangles, std::size_t (count), density, random,
+                      samples, error)) {
     error = "shape '" + shape.name + "': " + error;
     return false;
   }
@@ -196,10 +223,20 @@ makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, co
   // Drawn only when mirroring, so that runs without it keep their random stream.
   const bool mirror_x = mirroring && random.uniform () < augmentation.mirror;
   const bool mirror_y = mirroring && random.uniform () < augmentation.mirror;
+  // Likewise drawn only when x may be partial; a partial x is the part of x a region keeps.
+  PartialRegion region;
+  const bool partial_x = augmentation.partial > 0 && random.uniform () < augmentation.partial;
+  if (partial_x) {
+    static const PartialKind kinds[] = {PartialKind::CUTS, PartialKind::TWO_CUTS, PartialKind::HOLES};
+    if (!drawPartialRegion (x.vertices, x.triangles, kinds[random.uniformIndex (3)], random, region, error)) {
+      error = "shape '" + x.name + "', partial: " + error;
+      return false;
+    }
+  }
   pcl::PointCloud<pcl::PointXYZ> cloud_x, cloud_y;
   std::vector<int> sx, sy;  // per point, the vertex whose part it takes
-  if (!drawPoints (x, points, augmentation, random, cloud_x, sx, error) ||
-      !drawPoints (y, points, augmentation, random, cloud_y, sy, error))
+  if (!drawPoints (x, points, augmentation, partial_x ? &region : nullptr, random, cloud_x, sx, error) ||
+      !drawPoints (y, points, augmentation, nullptr, random, cloud_y, sy, error))
     return false;
   SampledPoints sampled_x (x, cloud_x, sx), sampled_y (y, cloud_y, sy);
   TrainingPair<float> result;
@@ -213,8 +250,12 @@ makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, co
   if (with_symmetry) {
     result.sym_x.resize (sx.size ());
     result.sym_y.resize (sy.size ());
-    for (std::size_t k = 0; k < sx.size (); ++k)
-      result.sym_x[k] = sampled_x.nearest (x.symmetric_vertex[sx[k]]);
+    // In a partial x, a point whose symmetric vertex was cut away has no symmetric point.
+    for (std::size_t k = 0; k < sx.size (); ++k) {
+      const int partner = x.symmetric_vertex[sx[k]];
+      result.sym_x[k] =
+          partial_x && !region.contains (x.vertices[partner].getVector3fMap ()) ? -1 : sampled_x.nearest (partner);
+    }
     for (std::size_t k = 0; k < sy.size (); ++k)
       result.sym_y[k] = sampled_y.nearest (y.symmetric_vertex[sy[k]]);
   }

@@ -127,9 +127,39 @@ TEST (LikelihoodLoss, ZeroWeightOnTheTruePointGivesAFiniteLoss)
 TEST (LikelihoodLoss, RejectsMismatchedSizes)
 {
   const RowMatrix s = RowMatrix::Constant (3, 4, 0.25);
-  EXPECT_TRUE (std::isnan (likelihoodLoss (s, {0, 1})));     // one map entry short
-  EXPECT_TRUE (std::isnan (likelihoodLoss (s, {0, 1, 4})));  // index outside Y
-  EXPECT_TRUE (std::isnan (likelihoodLoss (s, {0, 1, -1})));
+  EXPECT_TRUE (std::isnan (likelihoodLoss (s, {0, 1})));      // one map entry short
+  EXPECT_TRUE (std::isnan (likelihoodLoss (s, {0, 1, 4})));   // index outside Y
+  EXPECT_TRUE (std::isnan (likelihoodLoss (s, {0, 1, -2})));  // -1 is "no partner", -2 nothing
+}
+
+TEST (MatchLosses, PointsWithoutAPartnerAreNotCounted)
+{
+  // -1 in the ground truth: a point of a partial X whose partner Y lacks. Both losses are those
+  // of the other rows alone, and their gradients leave its row untouched.
+  Random random (8);
+  RowMatrix s = randomSoftMap (7, 6, random);
+  const Matrix points_y = randomMatrix<Matrix> (6, 3, random);
+  const std::vector<int> map{0, -1, 2, 2, -1, 3, 4};
+  std::vector<int> kept_map;
+  RowMatrix kept (5, 6);
+  for (std::size_t i = 0; i < map.size (); ++i)
+    if (map[i] >= 0) {
+      kept.row (Eigen::Index (kept_map.size ())) = s.row (Eigen::Index (i));
+      kept_map.push_back (map[i]);
+    }
+  EXPECT_DOUBLE_EQ (likelihoodLoss (s, map), likelihoodLoss (kept, kept_map));
+  EXPECT_DOUBLE_EQ (nnLoss (s, points_y, map), nnLoss (kept, points_y, kept_map));
+  RowMatrix d_likelihood = RowMatrix::Zero (7, 6), d_nn = RowMatrix::Zero (7, 6);
+  likelihoodLoss (s, map, &d_likelihood, 0.7);
+  nnLoss (s, points_y, map, &d_nn, 0.7);
+  for (Eigen::Index i : {1, 4}) {
+    EXPECT_TRUE (d_likelihood.row (i).isZero (0.0));
+    EXPECT_TRUE (d_nn.row (i).isZero (0.0));
+  }
+  expectGradientMatches (
+      s.data (), s.size (), [&] { return 0.7 * likelihoodLoss (s, map); }, d_likelihood.data ());
+  expectGradientMatches (
+      s.data (), s.size (), [&] { return 0.7 * nnLoss (s, points_y, map); }, d_nn.data ());
 }
 
 TEST (CommSupLoss, EqualsTheDenseFormula)
@@ -162,6 +192,28 @@ TEST (CommSupLoss, GradientMatchesFiniteDifferences)
   commSupLoss (s, sym_x, sym_y, &ds, 1.3, 2);
   expectGradientMatches (
       s.data (), s.size (), [&] { return 1.3 * commSupLoss (s, sym_x, sym_y); }, ds.data ());
+}
+
+TEST (CommSupLoss, PointsWithoutASymmetricPartnerAreNotCounted)
+{
+  // -1 in sym_x: a point of a partial X whose mirror partner was cut away; its row of A is
+  // left out, and the gradient is that of the rows kept.
+  Random random (9);
+  RowMatrix s = randomSoftMap (6, 5, random);
+  const std::vector<int> sym_x{3, -1, 5, 0, -1, 2}, sym_y{1, 0, 3, 2, 4};
+  std::vector<int> full_x = sym_x;
+  full_x[1] = 1;  // any index: the row is dropped below
+  full_x[4] = 4;
+  RowMatrix a = dense (full_x, 6) * s - s * dense (sym_y, 5);
+  a.row (1).setZero ();
+  a.row (4).setZero ();
+  EXPECT_NEAR (commSupLoss (s, sym_x, sym_y), a.norm (), 1e-14);
+  RowMatrix ds = RowMatrix::Zero (6, 5);
+  commSupLoss (s, sym_x, sym_y, &ds, 1.3, 2);
+  expectGradientMatches (
+      s.data (), s.size (), [&] { return 1.3 * commSupLoss (s, sym_x, sym_y); }, ds.data ());
+  // Y, the whole cloud, must give every point a partner.
+  EXPECT_TRUE (std::isnan (commSupLoss (s, {3, 4, 5, 0, 1, 2}, {1, 0, -1, 2, 4})));
 }
 
 TEST (CommUnsLoss, AllRowsGiveTheExactLoss)

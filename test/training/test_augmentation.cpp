@@ -94,12 +94,14 @@ TEST (Augmentation, CheckRefusesOutOfRangeStrengths)
   expect_refused (&AugmentationOptions::scale, {-0.1, nan, inf});
   expect_refused (&AugmentationOptions::rotation, {-0.1, nan, inf});
   expect_refused (&AugmentationOptions::mirror, {-0.1, 1.5, nan});
+  expect_refused (&AugmentationOptions::partial, {-0.1, 1.5, nan});
   AugmentationOptions fine;
   fine.noise = 0.0059;
   fine.outliers = 0.999;
   fine.scale = 0.2;
   fine.rotation = 3.2;
   fine.mirror = 1;
+  fine.partial = 1;
   EXPECT_TRUE (checkAugmentation (fine, error)) << error;
 }
 

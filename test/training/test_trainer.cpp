@@ -308,6 +308,12 @@ TEST_F (TrainerTest, ObjectivesThatNeedSymmetryRefuseShapesWithoutIt)
   Trainer mirroring (options, test::smallNetwork (), InputNormalization ());
   EXPECT_FALSE (mirroring.setShapes (shapes (false), error));
   EXPECT_NE (error.find ("mirror augmentation needs symmetry"), std::string::npos) << error;
+  // Partial clouds are cut from surfaces: the figures are clouds without triangles.
+  options.augmentation.mirror = 0;
+  options.augmentation.partial = 0.5;
+  Trainer partial (options, test::smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (partial.setShapes (shapes (false), error));
+  EXPECT_NE (error.find ("has no triangles"), std::string::npos) << error;
   EXPECT_FALSE (unsupervised.setShapes ({test::figureShape (figure_, 1, false)}, error));
   EXPECT_NE (error.find ("at least 2 shapes"), std::string::npos) << error;
   LossValues values;

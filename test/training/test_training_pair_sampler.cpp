@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -281,6 +282,58 @@ TEST (TrainingPairSampler, MirrorImagesCarryTheGroundTruthThroughTheSymmetry)
   }
   EXPECT_GT (mirrored_clouds, 5);
   EXPECT_GT (plain_clouds, 5);
+}
+
+TEST (TrainingPairSampler, PartialCloudsKeepTheirGroundTruthAndLoseMissingPartners)
+{
+  // The first cloud of a pair cut or holed, the second whole: every point of the first keeps
+  // its partner, and a point whose mirror partner was cut away has none.
+  const TrainingShape shape = trainingShape (mirroredSphere (3));
+  const int n = int (shape.vertices.size ());
+  AugmentationOptions augmentation;
+  augmentation.partial = 1.0;
+  int smaller = 0, without_partner = 0;
+  for (const Subsampling method : {Subsampling::RANDOM, Subsampling::SURFACE})
+    for (int seed = 1; seed <= 12; ++seed) {
+      augmentation.subsampling = method;
+      Random random{std::uint64_t (seed)};
+      TrainingPair<float> pair;
+      std::string error;
+      ASSERT_TRUE (makeTrainingPair (shape, shape, n, augmentation, noNormalization (), true, random, pair, error))
+          << error;
+      ASSERT_EQ (pair.y.rows (), n);
+      ASSERT_EQ (pair.map_xy.size (), std::size_t (pair.x.rows ()));
+      ASSERT_EQ (pair.sym_x.size (), std::size_t (pair.x.rows ()));
+      smaller += pair.x.rows () < n;
+      EXPECT_TRUE (std::none_of (pair.sym_y.begin (), pair.sym_y.end (), [] (int v) { return v < 0; }));
+      for (int k = 0; k < int (pair.x.rows ()); ++k) {
+        ASSERT_GE (pair.map_xy[k], 0);
+        without_partner += pair.sym_x[k] < 0;
+        if (method != Subsampling::RANDOM)
+          continue;
+        // All the kept vertices: each is mapped to itself in the whole cloud, and has a mirror
+        // partner exactly when its mirror image was kept, which is then that partner.
+        EXPECT_EQ (pair.y.row (pair.map_xy[k]), pair.x.row (k)) << "seed " << seed << ", point " << k;
+        Eigen::Vector3f mirror = pair.x.row (k).transpose ();
+        mirror.x () = -mirror.x ();
+        const bool kept = nearestRow (pair.x, mirror).second < 1e-5f;
+        EXPECT_EQ (pair.sym_x[k] >= 0, kept) << "seed " << seed << ", point " << k;
+        if (kept && pair.sym_x[k] >= 0)
+          EXPECT_LT ((pair.x.row (pair.sym_x[k]).transpose () - mirror).norm (), 1e-5f);
+      }
+    }
+  EXPECT_EQ (smaller, 12);  // with random subsampling every cloud asks for all vertices
+  EXPECT_GT (without_partner, 0);
+
+  // Without -partial the stream is as it was: the pair of the same seed is whole.
+  augmentation.partial = 0.0;
+  augmentation.subsampling = Subsampling::RANDOM;
+  Random random (3);
+  TrainingPair<float> whole;
+  std::string error;
+  ASSERT_TRUE (makeTrainingPair (shape, shape, n, augmentation, noNormalization (), true, random, whole, error));
+  EXPECT_EQ (whole.x.rows (), n);
+  EXPECT_TRUE (std::none_of (whole.sym_x.begin (), whole.sym_x.end (), [] (int v) { return v < 0; }));
 }
 
 TEST (TrainingPairSampler, WithoutMirroringNothingIsDrawnBeforeTheSample)

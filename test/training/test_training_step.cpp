@@ -27,8 +27,9 @@ tinyConfig ()
 }
 
 // Two small pairs with arbitrary ground truth: every loss term is exercised, none is zero.
+// Partial: some points of the first X have no partner in Y or no symmetric one (-1).
 std::vector<TrainingPair<double>>
-smallBatch ()
+smallBatch (bool partial = false)
 {
   Random random (1);
   std::vector<TrainingPair<double>> batch (2);
@@ -45,11 +46,16 @@ smallBatch ()
     for (int i = 0; i < ny; ++i)
       pair.sym_y.push_back (int (random.uniformIndex (ny)));
   }
+  if (partial) {
+    batch[0].map_xy[1] = -1;
+    batch[0].sym_x[2] = batch[0].sym_x[5] = -1;
+  }
   return batch;
 }
 
 void
-checkEndToEndGradient (Objective objective, int comm_rows, MatchLoss match_loss = MatchLoss::POSITION)
+checkEndToEndGradient (Objective objective, int comm_rows, MatchLoss match_loss = MatchLoss::POSITION,
+                       bool partial = false)
 {
   PointNet<double> network (tinyConfig ());
   network.initialize (2);
@@ -59,7 +65,7 @@ checkEndToEndGradient (Objective objective, int comm_rows, MatchLoss match_loss 
   options.gamma = 0.7;
   options.comm_rows = comm_rows;
   TrainingStep<double> step (network, options, 3);
-  const std::vector<TrainingPair<double>> batch = smallBatch ();
+  const std::vector<TrainingPair<double>> batch = smallBatch (partial);
   LossValues values;
   // The same rows for every evaluation, so that the sampled loss is one fixed function.
   const auto loss = [&] {
@@ -239,6 +245,15 @@ TEST (TrainingStep, TheLikelihoodLossReplacesLnnOnly)
   EXPECT_GT (std::abs (likelihood.nn - position.nn), 0.1);
 }
 
+TEST (TrainingStep, PartialPairsGradientsMatchFiniteDifferences)
+{
+  for (Objective objective : {Objective::NN_NNSYM, Objective::SUP})
+    for (MatchLoss loss : {MatchLoss::POSITION, MatchLoss::LIKELIHOOD}) {
+      SCOPED_TRACE (std::string (objectiveName (objective)) + " " + matchLossName (loss));
+      checkEndToEndGradient (objective, 0, loss, true);
+    }
+}
+
 TEST (TrainingStep, RejectsMalformedBatches)
 {
   PointNet<double> network (tinyConfig ());
@@ -254,6 +269,13 @@ TEST (TrainingStep, RejectsMalformedBatches)
   EXPECT_FALSE (step.computeGradients (batch, values));
   batch = smallBatch ();
   batch[0].sym_y.clear ();  // the supervised objective needs both symmetries
+  EXPECT_FALSE (step.computeGradients (batch, values));
+  batch = smallBatch (true);
+  EXPECT_TRUE (step.computeGradients (batch, values));
+  batch[0].sym_y[0] = -1;  // Y is whole: every point has its symmetric one
+  EXPECT_FALSE (step.computeGradients (batch, values));
+  batch = smallBatch ();
+  batch[0].map_xy[0] = -2;
   EXPECT_FALSE (step.computeGradients (batch, values));
   batch = smallBatch ();
   batch[0].x (1, 1) = std::numeric_limits<double>::quiet_NaN ();

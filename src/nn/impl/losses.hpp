@@ -14,13 +14,16 @@ namespace symmatch {
 
 namespace detail {
 
+/** \brief Whether map has size entries, each an index below range, or -1 (no ground truth)
+ * where missing is allowed.
+ */
 inline bool
-indicesInRange (const std::vector<int>& map, Eigen::Index size, Eigen::Index range)
+indicesInRange (const std::vector<int>& map, Eigen::Index size, Eigen::Index range, bool missing = false)
 {
   if (Eigen::Index (map.size ()) != size)
     return false;
   for (int v : map)
-    if (v < 0 || v >= range)
+    if ((v < 0 && !(missing && v == -1)) || v >= range)
       return false;
   return true;
 }
@@ -33,14 +36,17 @@ nnLoss (const RowMatrixT<Scalar>& s, const MatrixT<Scalar>& points_y, const std:
         RowMatrixT<Scalar>* ds, Scalar weight)
 {
   if (s.cols () != points_y.rows () || points_y.cols () != 3 ||
-      !detail::indicesInRange (map_xy, s.rows (), points_y.rows ())) {
+      !detail::indicesInRange (map_xy, s.rows (), points_y.rows (), true)) {
     PCL_ERROR ("[pcl::symmatch::nnLoss] soft map, target points and ground-truth map disagree in size\n");
     return std::numeric_limits<Scalar>::quiet_NaN ();
   }
   MatrixT<Scalar> residual (s.rows (), 3);
   multiply (s, points_y, residual);
   for (Eigen::Index i = 0; i < residual.rows (); ++i)
-    residual.row (i) -= points_y.row (map_xy[i]);
+    if (map_xy[i] >= 0)
+      residual.row (i) -= points_y.row (map_xy[i]);
+    else
+      residual.row (i).setZero ();
   if (ds)
     multiply (residual, points_y.transpose (), *ds, Scalar (2) * weight, Scalar (1));
   return residual.squaredNorm ();
@@ -50,12 +56,14 @@ template <typename Scalar>
 Scalar
 likelihoodLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& map_xy, RowMatrixT<Scalar>* ds, Scalar weight)
 {
-  if (!detail::indicesInRange (map_xy, s.rows (), s.cols ())) {
+  if (!detail::indicesInRange (map_xy, s.rows (), s.cols (), true)) {
     PCL_ERROR ("[pcl::symmatch::likelihoodLoss] soft map and ground-truth map disagree in size\n");
     return std::numeric_limits<Scalar>::quiet_NaN ();
   }
   Scalar loss = 0;
   for (Eigen::Index i = 0; i < s.rows (); ++i) {
+    if (map_xy[i] < 0)
+      continue;
     // A weight that underflowed to zero counts as the smallest normal one, not as infinity.
     const Scalar p = std::max (s (i, map_xy[i]), std::numeric_limits<Scalar>::min ());
     loss -= std::log (p);
@@ -71,12 +79,13 @@ commSupLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& sym_x, const s
              RowMatrixT<Scalar>* ds, Scalar weight, int threads)
 {
   const Eigen::Index nx = s.rows (), ny = s.cols ();
-  if (!detail::indicesInRange (sym_x, nx, nx) || !detail::indicesInRange (sym_y, ny, ny)) {
+  if (!detail::indicesInRange (sym_x, nx, nx, true) || !detail::indicesInRange (sym_y, ny, ny)) {
     PCL_ERROR ("[pcl::symmatch::commSupLoss] symmetry maps disagree with the soft map in size\n");
     return std::numeric_limits<Scalar>::quiet_NaN ();
   }
-  // A = T_X S - S T_Y: row i of T_X S is row sym_x[i] of S; S T_Y adds column l into
-  // sym_y[l]. Rows of A are recomputed where needed rather than stored: A is as large as S.
+  // A = T_X S - S T_Y over the rows i with sym_x[i] >= 0: row i of T_X S is row sym_x[i] of
+  // S; S T_Y adds column l into sym_y[l]. Rows of A are recomputed where needed rather than
+  // stored: A is as large as S.
   const auto row_of_a = [&] (Eigen::Index i, VectorT<Scalar>& a) {
     a = s.row (sym_x[i]).transpose ();
     for (Eigen::Index l = 0; l < ny; ++l)
@@ -88,8 +97,11 @@ commSupLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& sym_x, const s
     VectorT<Scalar> a;
 #pragma omp for schedule(static)
     for (Eigen::Index i = 0; i < nx; ++i) {
-      row_of_a (i, a);
-      row_norms[i] = a.squaredNorm ();
+      row_norms[i] = 0;
+      if (sym_x[i] >= 0) {
+        row_of_a (i, a);
+        row_norms[i] = a.squaredNorm ();
+      }
     }
   }
   const Scalar norm = std::sqrt (row_norms.sum ());
@@ -99,12 +111,14 @@ commSupLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& sym_x, const s
     // never write the same row.
     std::vector<int> start (nx + 1, 0), preimage (nx);
     for (int v : sym_x)
-      ++start[v + 1];
+      if (v >= 0)
+        ++start[v + 1];
     for (Eigen::Index l = 0; l < nx; ++l)
       start[l + 1] += start[l];
     std::vector<int> fill (start.begin (), start.end () - 1);
     for (Eigen::Index i = 0; i < nx; ++i)
-      preimage[fill[sym_x[i]]++] = int (i);
+      if (sym_x[i] >= 0)
+        preimage[fill[sym_x[i]]++] = int (i);
     const Scalar g = weight / norm;
 #pragma omp parallel num_threads(threads)
     {
@@ -115,6 +129,8 @@ commSupLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& sym_x, const s
           row_of_a (preimage[k], a);
           ds->row (l) += g * a.transpose ();
         }
+        if (sym_x[l] < 0)
+          continue;
         row_of_a (l, a);
         for (Eigen::Index j = 0; j < ny; ++j)
           (*ds) (l, j) -= g * a[sym_y[j]];

@@ -62,9 +62,10 @@ TrainingStep<Scalar>::checkBatch (const std::vector<TrainingPair<Scalar>>& batch
       return fail ("clouds must be non-empty n x 3 matrices", p);
     if (!pair.x.allFinite () || !pair.y.allFinite ())
       return fail ("non-finite coordinates", p);
-    if (!detail::indicesInRange (pair.map_xy, pair.x.rows (), pair.y.rows ()))
-      return fail ("the ground-truth map needs one index of Y per point of X", p);
-    if (needs_symmetry && (!detail::indicesInRange (pair.sym_x, pair.x.rows (), pair.x.rows ()) ||
+    // A partial X may have points without a partner (-1); Y is whole.
+    if (!detail::indicesInRange (pair.map_xy, pair.x.rows (), pair.y.rows (), true))
+      return fail ("the ground-truth map needs one index of Y (or -1) per point of X", p);
+    if (needs_symmetry && (!detail::indicesInRange (pair.sym_x, pair.x.rows (), pair.x.rows (), true) ||
                            !detail::indicesInRange (pair.sym_y, pair.y.rows (), pair.y.rows ())))
       return fail ("this objective needs a symmetry map (one index per point) for both clouds", p);
   }

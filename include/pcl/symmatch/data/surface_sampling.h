@@ -54,6 +54,14 @@ struct SurfaceSamples
   Eigen::Vector3f direction = Eigen::Vector3f::Zero ();
 };
 
+/** \brief Per triangle of the mesh, its area and its centroid. Returns false with a one-line
+ * reason, leaving areas and centroids unchanged, for a triangle naming no vertex or a corner
+ * that is not finite.
+ */
+bool
+triangleMeasures (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles,
+                  std::vector<double>& areas, std::vector<Eigen::Vector3d>& centroids, std::string& error);
+
 /** \brief Draws count points on the surface of the mesh (vertices, triangles) from random
  * alone: with an uneven density its direction first (uniform on the unit sphere), then per
  * point a triangle (by the law of density) and a uniform point in it (uniform barycentric

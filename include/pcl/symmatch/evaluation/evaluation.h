@@ -4,6 +4,7 @@
 // curves).
 
 #include <pcl/symmatch/data/dataset.h>
+#include <pcl/symmatch/data/partial_shape.h>
 #include <pcl/symmatch/data/surface_sampling.h>
 #include <pcl/symmatch/eigen_abi.h>
 #include <pcl/symmatch/evaluation/descriptor_methods.h>
@@ -131,8 +132,15 @@ struct EvaluationOptions
   std::size_t resample = 0;
   /** \brief How the samples are spread; uneven needs resample. */
   SurfaceDensity density;
-  /** \brief The base seed of the rotations, translations and samples: shape k draws them from
-   * motionSeed (motion_seed, k), whichever pairs are evaluated.
+  /** \brief Each source is partial (doc/evaluation.md, "Partial shapes"): only its points
+   * that a region of drawPartialRegion of this kind keeps, drawn on its clean mesh; targets
+   * stay whole. Errors are measured at the source's kept points, on the target's whole mesh.
+   * With partial sources every input is refined on its cloud Laplacian whatever mesh_basis
+   * says. MATCH only.
+   */
+  PartialKind partial = PartialKind::NONE;
+  /** \brief The base seed of the rotations, translations, samples and partial regions: shape
+   * k draws them from motionSeed (motion_seed, k), whichever pairs are evaluated.
    */
   std::uint64_t motion_seed = 0;
   /** \brief Keep each target's geodesic distances in this folder (empty: no cache). */
@@ -152,13 +160,14 @@ motionSeed (std::uint64_t base_seed, std::size_t shape_index)
 }
 
 /** \brief False with a one-line reason for an uneven density without resampling, a
- * resampling beyond max_evaluation_samples or a density ratio below 1.
+ * resampling beyond max_evaluation_samples, a density ratio below 1 or partial shapes for
+ * the symmetry task.
  */
 bool
 checkPerturbation (const EvaluationOptions& options, std::string& error);
 
 /** \brief What options perturb, for the label of a table: "" for nothing, else e.g.
- * " so3 resample 10000 uneven", with " seed N" for a motion seed other than 0.
+ * " so3 resample 10000 uneven partial cuts", with " seed N" for a motion seed other than 0.
  */
 std::string
 perturbationLabel (const EvaluationOptions& options);
@@ -193,15 +202,17 @@ struct EvaluationInput
 
 /** \brief The input of shape (position shape_index in the dataset) under options: its
  * vertices, or options.resample samples of its surface (drawn from a generator seeded by the
- * first number of Random (motionSeed (options.motion_seed, shape_index))); then with
- * options.noisy the FAUST-N noise (of the mesh's height, noiseSeed (options.noise_seed,
- * shape_index)); then the motion of options.rotation about the centroid of those points
- * (from a generator seeded by the second number). Returns false with a one-line reason
- * (checkPerturbation, or a mesh that cannot be sampled); input is then unchanged.
+ * first number of Random (motionSeed (options.motion_seed, shape_index))); for a source
+ * (as_source) with options.partial, only those of them that the partial region keeps (drawn
+ * on the clean mesh from a generator seeded by the third number); then with options.noisy
+ * the FAUST-N noise (of the mesh's height, noiseSeed (options.noise_seed, shape_index)); then
+ * the motion of options.rotation about the centroid of those points (from a generator seeded
+ * by the second number). Returns false with a one-line reason (checkPerturbation, a mesh that
+ * cannot be sampled or cut, a cut that keeps no measured point); input is then unchanged.
  */
 bool
 makeEvaluationInput (const DatasetShape& shape, std::size_t shape_index, const EvaluationOptions& options,
-                     EvaluationInput& input, std::string& error);
+                     EvaluationInput& input, std::string& error, bool as_source = false);
 
 /** \brief A method, raw or refined by ZoomOut, and what it measured.
  * \ingroup symmatch

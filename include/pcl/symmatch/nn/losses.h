@@ -8,7 +8,8 @@ namespace pcl {
 namespace symmatch {
 
 /** \brief Nearest-neighbour loss of one pair: L_NN = sum_i |(S P_Y)[i] - P_Y[map_xy[i]]|^2,
- * where S (n_X x n_Y) is the soft map X -> Y and map_xy the ground-truth map as indices of Y.
+ * where S (n_X x n_Y) is the soft map X -> Y and map_xy the ground-truth map as indices of Y,
+ * -1 for a point of X with no partner in Y (not counted, as in the likelihood loss).
  * When ds is given, adds weight * dL/dS to it. Returns NaN (PCL_ERROR) if sizes disagree.
  */
 template <typename Scalar>
@@ -20,7 +21,8 @@ nnLoss (const RowMatrixT<Scalar>& s, const MatrixT<Scalar>& points_y, const std:
  * map S (n_X x n_Y) scored by the weight it puts on its ground-truth point. L_NN scores a
  * row by the mean of its positions, which a blurred row can get right while its largest
  * weight, the point a nearest-neighbour search returns, is elsewhere; this loss scores the
- * weight itself. When ds is given, adds weight * dL/dS to it (non-zero only at the
+ * weight itself. A point of X whose map_xy is -1 has no partner in Y (a part of X that Y
+ * lacks) and is not counted. When ds is given, adds weight * dL/dS to it (non-zero only at the
  * ground-truth entries). Returns NaN (PCL_ERROR) if sizes disagree.
  */
 template <typename Scalar>
@@ -31,8 +33,9 @@ likelihoodLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& map_xy, Row
 /** \brief Supervised commutativity loss of one pair: |T_X S - S T_Y|_F (not squared), with the
  * ground-truth symmetry maps as indices (sym_x[i]: the point of X symmetric to point i), so
  * both products are gathers and scatters of S: O(n^2). Any index maps are allowed, not only
- * permutations. When ds is given, adds weight * dL/dS (zero where the loss is zero).
- * Returns NaN (PCL_ERROR) if sizes disagree.
+ * permutations. A point of X whose sym_x is -1 has no symmetric partner in X (a partial X):
+ * its row of A is not counted; sym_y must give every point of Y one. When ds is given, adds weight * dL/dS (zero where
+ * the loss is zero). Returns NaN (PCL_ERROR) if sizes disagree.
  */
 template <typename Scalar>
 Scalar

@@ -70,11 +70,18 @@ struct AugmentationOptions
    * random direction), as a scanner sees one side more closely.
    */
   double uneven = 0.0;
+  /** \brief Probability that the first cloud of a training pair is partial: only the part of
+   * its shape that a region of drawPartialRegion keeps (cuts, two cuts or holes, each as
+   * likely), as a scan from one side or an occlusion leaves a body, so that the network's
+   * global feature stops assuming a whole body. The second cloud stays whole, so every point
+   * of the first keeps its partner there (makeTrainingPair). Needs the shapes' triangles.
+   */
+  double partial = 0.0;
 };
 
 /** \brief False with a one-line reason unless noise >= 0, 0 <= outliers < 1, scale >= 0,
- * rotation >= 0, 0 <= mirror <= 1 and 0 <= uneven <= 1 (above 0 only with
- * Subsampling::SURFACE), all finite.
+ * rotation >= 0, 0 <= mirror <= 1, 0 <= uneven <= 1 (above 0 only with Subsampling::SURFACE)
+ * and 0 <= partial <= 1, all finite.
  */
 bool
 checkAugmentation (const AugmentationOptions& options, std::string& error);

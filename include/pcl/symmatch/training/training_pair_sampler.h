@@ -39,8 +39,15 @@ orientedInput (const Eigen::MatrixXf& points, const InputNormalization& normaliz
  * taking the part of its triangle's nearest corner: sx[k] above is that corner), and the
  * nearest sampled point to a vertex is the nearest in 3D among the samples.
  *
+ * With augmentation.partial > 0, x is with that probability partial: its points are drawn
+ * from the part of it that a region of drawPartialRegion keeps (of a kind picked uniformly
+ * among cuts, two cuts and holes), and sym_x[k] is -1 where x.symmetric_vertex[sx[k]] is
+ * outside the region; y stays whole, so map_xy is whole too. A partial x has fewer points
+ * than asked when the region keeps fewer vertices.
+ *
  * Outliers keep the ground truth of the point they replaced. Draws from random in a fixed
- * order: whether x, then y, is mirrored (only when augmentation.mirror > 0), x's sample, y's
+ * order: whether x, then y, is mirrored (only when augmentation.mirror > 0), whether x is
+ * partial (only when augmentation.partial > 0) and then its kind and region, x's sample, y's
  * sample, x's augmentation, y's augmentation. Returns false with error set to a one-line reason
  * (fewer vertices than points, symmetry asked but absent, shapes with different row counts,
  * inconsistent or non-finite shapes, bad options); pair is then unchanged.

@@ -56,8 +56,8 @@ template <typename Scalar>
 struct TrainingPair
 {
   MatrixT<Scalar> x, y;           //!< n_X x 3, n_Y x 3
-  std::vector<int> map_xy;        //!< for each point of X, its corresponding point of Y
-  std::vector<int> sym_x, sym_y;  //!< for each point, its symmetric point in the same cloud
+  std::vector<int> map_xy;        //!< for each point of X, its corresponding point of Y (-1: none)
+  std::vector<int> sym_x, sym_y;  //!< for each point, its symmetric point in the same cloud (-1 in X: none)
 };
 
 /** \brief The objective of a step, its match loss and their constants (method.md, "Losses").
