@@ -13,9 +13,11 @@ flags=(-std=c++17 -fsyntax-only -march=skylake-avx512 -x c++)
 for d in "${dirs[@]}"; do [[ -n "$d" ]] && flags+=(-I "$d"); done
 guard="Eigen's alignment differs from the library's and PCL's"
 failed=0 guarded=0
+# The first error ends each compile (-Wfatal-errors): the guard's, where it stops the header,
+# comes before the rest of PCL and Eigen is read, which took seconds per header for nothing.
 for header in "$@"; do
   output="$(printf '#include <%s>\n#ifndef EIGEN_WORLD_VERSION\n#error no_eigen_included\n#endif\n' "$header" |
-    "$cxx" "${flags[@]}" - 2>&1)"
+    "$cxx" "${flags[@]}" -Wfatal-errors - 2>&1)"
   if [[ "$output" == *"$guard"* ]]; then
     guarded=$((guarded + 1))
   elif [[ "$output" != *no_eigen_included* ]]; then
