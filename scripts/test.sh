@@ -22,10 +22,14 @@ cmake --build "$BUILD_DIR" -j"$JOBS"
 ctest --test-dir "$BUILD_DIR" -j"$JOBS" --output-on-failure --timeout 600
 [[ "$SANITIZE_ALL" == 0 ]] && exit 0
 
-# Line tables (-g1) are all the sanitizers' reports need; full debug info of PCL's templates
-# would only slow this build, the longest part of the command.
-cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
-  -DSYMMATCH_SANITIZE=ON -DSYMMATCH_BUILD_BENCHMARKS=OFF
+# This build is the longest part of the command, so it is made for compile time: line tables
+# (-g1) are all the sanitizers' reports need, -O1 compiles PCL's templates in about two thirds
+# of -O2's time for a tenth more test time, and a unity build compiles the library's sources
+# in batches, each of PCL's and Eigen's instantiations once per batch instead of once per
+# source. The Release build above stays one source at a time, so a missing include still
+# fails there.
+cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCMAKE_UNITY_BUILD=ON -DSYMMATCH_SANITIZE=ON -DSYMMATCH_BUILD_BENCHMARKS=OFF
 # Whole stacks, so that the suppressions (Open MPI's own allocations) match.
 export LSAN_OPTIONS="suppressions=$ROOT/test/lsan.supp:fast_unwind_on_malloc=0"
 export UBSAN_OPTIONS="print_stacktrace=1"
@@ -34,7 +38,9 @@ if [[ "$SANITIZE_ALL" == 1 ]]; then
   exec ctest --test-dir "$SANITIZE_DIR" -j"$JOBS" --output-on-failure --timeout 1800
 fi
 cmake --build "$SANITIZE_DIR" -j"$JOBS" --target sanitize_ci
-# The one short training of test_training_step takes 7 minutes under the sanitizers; the
-# whole-suite run above covers it.
-exec ctest --test-dir "$SANITIZE_DIR" -j"$JOBS" -L sanitize_ci -E ShortTrainingOnSyntheticFiguresLearnsTheMap \
+# The two short trainings of test_training_step take 7 and 2 minutes under the sanitizers,
+# the second alone on one core while the other ran all the rest; the Release run above
+# covers them, and their code is covered here by the steps' gradient checks
+# (SYMMATCH_SANITIZE_ALL=1 runs them here too).
+exec ctest --test-dir "$SANITIZE_DIR" -j"$JOBS" -L sanitize_ci -E "TrainingStep\.ShortTraining.*LearnsTheMap" \
   --output-on-failure --timeout 1200
