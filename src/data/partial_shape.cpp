@@ -98,6 +98,23 @@ PartialRegion::containedPoints (const pcl::PointCloud<pcl::PointXYZ>& cloud) con
   return inside;
 }
 
+std::vector<Eigen::Vector3i>
+PartialRegion::containedTriangles (const pcl::PointCloud<pcl::PointXYZ>& vertices,
+                                   const std::vector<Eigen::Vector3i>& triangles) const
+{
+  const int n = int (vertices.size ());
+  std::vector<Eigen::Vector3i> kept;
+  for (const Eigen::Vector3i& t : triangles) {
+    if ((t.array () < 0).any () || (t.array () >= n).any ())
+      continue;
+    const Eigen::Vector3f centroid =
+        (vertices[t[0]].getVector3fMap () + vertices[t[1]].getVector3fMap () + vertices[t[2]].getVector3fMap ()) / 3.0f;
+    if (contains (centroid))
+      kept.push_back (t);
+  }
+  return kept;
+}
+
 bool
 drawPartialRegion (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles,
                    PartialKind kind, Random& random, PartialRegion& region, std::string& error)
@@ -162,18 +179,14 @@ double
 keptAreaFraction (const pcl::PointCloud<pcl::PointXYZ>& vertices, const std::vector<Eigen::Vector3i>& triangles,
                   const PartialRegion& region)
 {
-  std::vector<double> areas;
+  std::vector<double> areas, kept_areas;
   std::vector<Eigen::Vector3d> centroids;
   std::string error;
-  if (!triangleMeasures (vertices, triangles, areas, centroids, error))
+  if (!triangleMeasures (vertices, triangles, areas, centroids, error) ||
+      !triangleMeasures (vertices, region.containedTriangles (vertices, triangles), kept_areas, centroids, error))
     return 0.0;
-  double kept = 0.0, total = 0.0;
-  for (std::size_t t = 0; t < areas.size (); ++t) {
-    total += areas[t];
-    if (region.contains (centroids[t].cast<float> ()))
-      kept += areas[t];
-  }
-  return total > 0.0 ? kept / total : 0.0;
+  const double total = std::accumulate (areas.begin (), areas.end (), 0.0);
+  return total > 0.0 ? std::accumulate (kept_areas.begin (), kept_areas.end (), 0.0) / total : 0.0;
 }
 
 }  // namespace symmatch

@@ -114,20 +114,25 @@ drawPoints (const TrainingShape& shape, int count, const AugmentationOptions& au
             Random& random, pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<int>& parts, std::string& error)
 {
   if (augmentation.subsampling != Subsampling::SURFACE) {
-    std::vector<int> kept;  // the vertices drawn from, all of them without a region
-    pcl::PointCloud<pcl::PointXYZ> pool;
-    for (std::size_t v = 0; v < shape.vertices.size (); ++v)
-      if (region && region->contains (shape.vertices[v].getVector3fMap ())) {
-        kept.push_back (int (v));
-        pool.push_back (shape.vertices[v]);
-      }
-    parts = subsample (region ? pool : shape.vertices, count, augmentation.subsampling, random);
-    cloud.clear ();
-    for (int& v : parts) {
-      if (region)
+    if (!region)
+      parts = subsample (shape.vertices, count, augmentation.subsampling, random);
+    else {
+      // Drawn among the kept vertices, then named by their places in the shape.
+      std::vector<int> kept;
+      pcl::PointCloud<pcl::PointXYZ> pool;
+      const std::vector<bool> inside = region->containedPoints (shape.vertices);
+      for (std::size_t v = 0; v < inside.size (); ++v)
+        if (inside[v]) {
+          kept.push_back (int (v));
+          pool.push_back (shape.vertices[v]);
+        }
+      parts = subsample (pool, count, augmentation.subsampling, random);
+      for (int& v : parts)
         v = kept[std::size_t (v)];
-      cloud.push_back (shape.vertices[std::size_t (v)]);
     }
+    cloud.clear ();
+    for (int v : parts)
+      cloud.push_back (shape.vertices[std::size_t (v)]);
     if (cloud.empty ()) {
       error = "shape '" + shape.name + "': the partial region keeps no vertex";
       return false;
@@ -136,19 +141,10 @@ drawPoints (const TrainingShape& shape, int count, const AugmentationOptions& au
   }
   SurfaceDensity density;
   density.uneven = augmentation.uneven > 0 && random.uniform () < augmentation.uneven;
-  std::vector<Eigen::Vector3i> triangles;
-  if (region)
-    for (const Eigen::Vector3i& t : shape.triangles) {
-      const Eigen::Vector3f centroid =
-          (shape.vertices[t[0]].getVector3fMap () + shape.vertices[t[1]].getVector3fMap () +
-           shape.vertices[t[2]].getVector3fMap ()) /
-          3.0f;
-      if (region->contains (centroid))
-        triangles.push_back (t);
-    }
   SurfaceSamples samples;
-  if (!sampleSurface (shape.vertices, region ? triangles : shape.triangles, std::size_t (count), density, random,
-                      samples, error)) {
+  if (!sampleSurface (shape.vertices,
+                      region ? region->containedTriangles (shape.vertices, shape.triangles) : shape.triangles,
+                      std::size_t (count), density, random, samples, error)) {
     error = "shape '" + shape.name + "': " + error;
     return false;
   }

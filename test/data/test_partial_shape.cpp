@@ -131,6 +131,10 @@ TEST (PartialShape, PointsAreKeptAsTheRegionSays)
   cloud.push_back ({1.1f, 0, 0});
   cloud.push_back ({1.3f, 0, 0});
   EXPECT_EQ (region.containedPoints (cloud), (std::vector<bool>{true, false, false, true}));
+  // Triangles by their centroids: (0, 0, 0.2) is kept, (1.1, 0, 0) is in the hole; one naming
+  // no vertex is left out.
+  const Triangles triangles = {{0, 0, 1}, {2, 2, 2}, {0, 1, 4}};
+  EXPECT_EQ (region.containedTriangles (cloud, triangles), (Triangles{{0, 0, 1}}));
 }
 
 TEST (PartialShape, BadMeshesAreRefused)

@@ -57,6 +57,13 @@ struct PartialRegion
   /** \brief Per point of cloud, whether the region contains it. */
   std::vector<bool>
   containedPoints (const pcl::PointCloud<pcl::PointXYZ>& cloud) const;
+
+  /** \brief The triangles of the mesh the region keeps: those whose centroids it contains,
+   * as drawPartialRegion counts them. Triangles naming no vertex are left out.
+   */
+  std::vector<Eigen::Vector3i>
+  containedTriangles (const pcl::PointCloud<pcl::PointXYZ>& vertices,
+                      const std::vector<Eigen::Vector3i>& triangles) const;
 };
 
 /** \brief Draws the region of kind for the mesh (vertices, triangles) from random alone, so
