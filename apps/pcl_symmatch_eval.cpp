@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <numeric>
 
 using namespace pcl::console;
 using namespace pcl::symmatch;
@@ -46,7 +47,8 @@ printUsage (const char* program)
               "  -shot_radius F       SHOT radius, same unit (default 0.15)\n"
               "%s"
               "  -zoomout_basis B     mesh (default) or cloud: the Laplacian ZoomOut uses; faust_n and\n"
-              "                       -resample are always refined on their clouds\n"
+              "                       -resample are always refined on their clouds, a -partial source on\n"
+              "                       the mesh it keeps\n"
               "  -noise_seed N        base seed of faust_n's noise (default 0)\n"
               "  -rotate R            none (default), yaw or so3: turn each input through its centroid about\n"
               "                       y (yaw) or uniformly (so3), and move it up to twice its RMS radius\n"
@@ -57,7 +59,12 @@ printUsage (const char* program)
               "                       RMS radius ahead of the centroid than behind it, along a random direction\n"
               "  -partial P           none (default), cuts, two_cuts or holes: each source is only the part of\n"
               "                       it that one or two random planes keep (50-90 %% of its surface), or\n"
-              "                       without 3 to 5 balls (10-40 %%); targets stay whole (match only)\n"
+              "                       without 3 to 5 balls (10-40 %%); targets stay whole (symmetry: the\n"
+              "                       mirror image is of the part, errors where the partner is kept)\n"
+              "  -partial_targets     with -partial: partial to partial, each target cut too (by a region of\n"
+              "                       its own); pairs of 30-90 %% overlap, errors where a true match is kept\n"
+              "  -max_distance F      learned matches farther apart in descriptor space answer \"no match\";\n"
+              "                       their precision and recall are reported (default: every point matched)\n"
               "  -motion_seed N       base seed of the rotations, translations, samples and cuts (default 0)\n"
               "  -split S             test (default) or train: the shapes evaluated\n"
               "  -pairs N             only N of the pairs (or shapes), evenly spread over the list\n"
@@ -128,6 +135,9 @@ readPerturbation (int argc, char** argv, EvaluationOptions& evaluation)
   }
   parseInputRotation (rotation, evaluation.rotation);
   parsePartialKind (partial, evaluation.partial);
+  evaluation.partial_targets = find_switch (argc, argv, "-partial_targets");
+  if (!program::readOption (argc, argv, "-max_distance", 0.0f, evaluation.learned_max_distance))
+    return false;
   evaluation.resample = std::size_t (resample);
   evaluation.density.uneven = density == "uneven";
   evaluation.motion_seed = std::uint64_t (motion_seed);
@@ -181,9 +191,10 @@ main (int argc, char** argv)
       "-data",          "-dataset",     "-folder",      "-task",          "-method",     "-model",
       "-normal_radius", "-fpfh_radius", "-shot_radius", "-zoomout_basis", "-noise_seed", "-rotate",
       "-resample",      "-density",     "-motion_seed", "-split",         "-pairs",      "-cache",
-      "-csv",           "-curve",       "-svg",         "-threads",       "-partial"};
-  const int status = program::parseArguments (argc, argv, program::withZoomOutOptions (options), {"-zoomout", "-aligned"}, 0,
-                                              "no file arguments", printUsage, files);
+      "-csv",           "-curve",       "-svg",         "-threads",       "-partial",    "-max_distance"};
+  const int status =
+      program::parseArguments (argc, argv, program::withZoomOutOptions (options),
+                               {"-zoomout", "-aligned", "-partial_targets"}, 0, "no file arguments", printUsage, files);
   if (status >= 0)
     return status;
 
@@ -248,10 +259,10 @@ main (int argc, char** argv)
   evaluation.noisy = dataset_name == "faust_n";
   evaluation.noise_seed = std::uint64_t (noise_seed);
   evaluation.mesh_basis = basis_kind == "mesh";
-  if ((evaluation.noisy || evaluation.resample > 0 || evaluation.partial != PartialKind::NONE) &&
-      evaluation.zoomout && find_argument (argc, argv, "-zoomout_basis") >= 0 && evaluation.mesh_basis) {
+  if ((evaluation.noisy || evaluation.resample > 0) && evaluation.zoomout &&
+      find_argument (argc, argv, "-zoomout_basis") >= 0 && evaluation.mesh_basis) {
     print_error ("%s inputs are clouds: their ZoomOut uses the cloud Laplacian\n",
-                 evaluation.noisy ? "faust_n's" : evaluation.resample > 0 ? "resampled" : "partial");
+                 evaluation.noisy ? "faust_n's" : "resampled");
     return 1;
   }
   const bool symmetry = evaluation.task == EvaluationTask::SYMMETRY;
@@ -280,6 +291,13 @@ main (int argc, char** argv)
   }
   print_info ("geodesic distances of %zu targets: %.1f s (%zu read from the cache)\n", result.targets,
               result.geodesic_seconds, result.geodesics_loaded);
+  if (evaluation.partial_targets) {
+    const double mean_overlap =
+        std::accumulate (result.overlaps.begin (), result.overlaps.end (), 0.0) / double (result.overlaps.size ());
+    print_info ("%zu of the %zu pairs overlap by %.0f-%.0f %% (mean %.1f %%): the pairs evaluated\n",
+                result.pairs.size (), result.planned_pairs, 100.0 * partial_min_overlap, 100.0 * partial_max_overlap,
+                100.0 * mean_overlap);
+  }
   print_info ("%s\n", evaluationTable (result, label).c_str ());
   return writeFiles (result, label, csv_path, curve_path, svg_path) ? 0 : 1;
 }

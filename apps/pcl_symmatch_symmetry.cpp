@@ -30,6 +30,8 @@ printUsage (const char* program)
               "  -map FILE          one line per point: the 0-based index of its symmetric point (-1: none)\n"
               "  -colored FILE.ply  the shape with symmetric points in one colour\n"
               "  -truth FILE        the true self-map (same format as -map): report the mean error\n"
+              "  -max_distance F    largest descriptor distance of a point to its partner: a point whose\n"
+              "                     partner is farther (missing from a partial shape) gets -1\n"
               "  -axis x|y|z        the axis the shape is reflected along (default x; any serves a model\n"
               "                     trained with -frame principal)\n"
               "  -aligned           the shape already stands as the model's training shapes did: keep\n"
@@ -47,7 +49,8 @@ main (int argc, char** argv)
 {
   std::vector<std::string> files;
   const int status = program::parseArguments (
-      argc, argv, program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-axis", "-threads"}),
+      argc, argv,
+      program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-axis", "-max_distance", "-threads"}),
       {"-aligned", "-zoomout"}, 1, "one shape", printUsage, files);
   if (status >= 0)
     return status;
@@ -62,6 +65,9 @@ main (int argc, char** argv)
     print_error ("-axis must be x, y or z, not '%s'\n", axis_name.c_str ());
     return 1;
   }
+  float max_distance = -1;
+  if (!program::readOption (argc, argv, "-max_distance", 0.0f, max_distance))
+    return 1;
   int threads;
   bool zoomout;
   ZoomOutOptions zoomout_options;
@@ -87,6 +93,8 @@ main (int argc, char** argv)
   symmetry.setAxis (int (axes.find (axis_name[0])));
   symmetry.setNumberOfThreads (unsigned (threads));
   symmetry.setFrameChoice (program::readFrameChoice (argc, argv));
+  if (max_distance >= 0)
+    symmetry.setMaxDescriptorDistance (max_distance);
   symmetry.setInputCloud (cloud);
   pcl::Correspondences correspondences;
   std::vector<int> self_map;

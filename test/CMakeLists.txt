@@ -92,8 +92,8 @@ symmatch_expect_failure(eval_bad_rotate "-rotate must be none, yaw or so3, not '
   $<TARGET_FILE:pcl_symmatch_eval> -rotate roll)
 symmatch_expect_failure(eval_bad_partial "-partial must be none, cuts, two_cuts or holes, not 'slices'"
   $<TARGET_FILE:pcl_symmatch_eval> -partial slices)
-symmatch_expect_failure(eval_partial_symmetry "partial shapes are evaluated for matching only"
-  $<TARGET_FILE:pcl_symmatch_eval> -task symmetry -partial cuts)
+symmatch_expect_failure(eval_partial_symmetry_targets "a symmetry map's target is its source's mirror image"
+  $<TARGET_FILE:pcl_symmatch_eval> -task symmetry -partial cuts -partial_targets)
 symmatch_expect_failure(eval_density_without_resample "-density needs -resample N"
   $<TARGET_FILE:pcl_symmatch_eval> -density uneven)
 symmatch_expect_failure(symmetry_bad_zoomout_step "-zoomout_step must be at least 1"

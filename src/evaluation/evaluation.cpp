@@ -3,6 +3,7 @@
 #include <pcl/symmatch/geometry/laplace_beltrami.h>
 #include <pcl/symmatch/geometry/reflection.h>
 #include <pcl/symmatch/matching/nearest_rows.h>
+#include <pcl/symmatch/shape_io.h>
 
 #include <Eigen/Geometry>
 
@@ -15,6 +16,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <numeric>
 
@@ -184,24 +186,104 @@ keepRegion (const PartialRegion& region, EvaluationInput& input, std::string& er
   return true;
 }
 
+/** \brief The Laplacian basis of the part of mesh that a partial input keeps, its points being
+ * mesh vertices: of the triangles whose three corners are kept. A kept vertex in no such
+ * triangle (a corner whose triangles the cut all crosses) stands for no surface: it takes the
+ * basis row of the nearest vertex that is in one, and a mass of 1e-6 of the mean, so that it
+ * is matched but does not weigh in the spectral fit.
+ */
+bool
+keptMeshBasis (const DatasetShape& mesh, const EvaluationInput& input, int count, LaplacianBasis& basis,
+               std::string& error)
+{
+  std::vector<int> point_of_vertex (mesh.vertices.size (), -1);
+  for (std::size_t i = 0; i < input.vertex.size (); ++i)
+    point_of_vertex[std::size_t (input.vertex[i])] = int (i);
+  std::vector<int> local (input.points.size (), -1);
+  Cloud kept;
+  std::vector<Eigen::Vector3i> triangles;
+  for (const Eigen::Vector3i& triangle : mesh.triangles) {
+    Eigen::Vector3i corners;
+    for (int c = 0; c < 3; ++c)
+      corners[c] = point_of_vertex[std::size_t (triangle[c])];
+    if ((corners.array () < 0).any ())
+      continue;
+    for (int c = 0; c < 3; ++c) {
+      int& index = local[std::size_t (corners[c])];
+      if (index < 0) {
+        index = int (kept.size ());
+        kept.push_back (input.points[std::size_t (corners[c])]);
+      }
+      corners[c] = index;
+    }
+    triangles.push_back (corners);
+  }
+  LaplacianBasis part;
+  if (!computeShapeBasis (kept, triangles, count, part, error))
+    return false;
+  const Eigen::Index n = Eigen::Index (input.points.size ());
+  basis.eigenvalues = part.eigenvalues;
+  basis.eigenvectors.resize (n, part.eigenvectors.cols ());
+  basis.mass.resize (n);
+  const double negligible = 1e-6 * part.mass.mean ();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    int row = local[std::size_t (i)];
+    double mass = row >= 0 ? part.mass[row] : negligible;
+    if (row < 0) {
+      float nearest = std::numeric_limits<float>::infinity ();
+      for (std::size_t k = 0; k < kept.size (); ++k) {
+        const float d = (kept[k].getVector3fMap () - input.points[std::size_t (i)].getVector3fMap ()).squaredNorm ();
+        if (d < nearest) {
+          nearest = d;
+          row = int (k);
+        }
+      }
+    }
+    basis.eigenvectors.row (i) = part.eigenvectors.row (row);
+    basis.mass[i] = mass;
+  }
+  return true;
+}
+
 /** \brief The errors of map (from source's input points to target's) at source's measured
  * points, against the target's truth_rows: the predicted points as the vertices they stand
  * for, the truth of each measured point that of its row.
  */
 bool
 measurePair (const GeodesicError& measure, const std::vector<int>& map, const EvaluationInput& source,
-             const EvaluationInput& target, const std::vector<int>& truth_rows, std::vector<float>& errors,
-             std::string& error)
+             const EvaluationInput& target, const std::vector<int>& truth_rows, const std::vector<bool>& surviving,
+             std::vector<float>& errors, std::string& error)
 {
   // A point of the map outside the target stays so (-1), for the measure to refuse.
   std::vector<int> predicted (map.size (), -1);
   for (std::size_t i = 0; i < map.size (); ++i)
     if (map[i] >= 0 && std::size_t (map[i]) < target.vertex.size ())
       predicted[i] = target.vertex[map[i]];
-  std::vector<int> truth (source.measured_rows.size ());
-  for (std::size_t i = 0; i < truth.size (); ++i)
-    truth[i] = truth_rows[source.measured_rows[i]];
-  return pairErrors (measure, predicted, source.measured, truth, errors, error);
+  std::vector<int> measured, truth;
+  for (std::size_t i = 0; i < source.measured.size (); ++i)
+    if (surviving[i]) {
+      measured.push_back (source.measured[i]);
+      truth.push_back (truth_rows[source.measured_rows[i]]);
+    }
+  return pairErrors (measure, predicted, measured, truth, errors, error);
+}
+
+/** \brief Per measured point of source, whether its true match (the vertex of truth_rows of
+ * its row on target_mesh) is in the target's input: whether the target's region contains it.
+ */
+std::vector<bool>
+survivingPoints (const EvaluationInput& source, const EvaluationInput& target, const DatasetShape& target_mesh,
+                 const std::vector<int>& truth_rows)
+{
+  std::vector<bool> surviving (source.measured.size (), true);
+  if (target.region.planes.empty () && target.region.holes.empty ())
+    return surviving;
+  for (std::size_t i = 0; i < surviving.size (); ++i) {
+    const int vertex = truth_rows[std::size_t (source.measured_rows[i])];
+    surviving[i] = vertex >= 0 && std::size_t (vertex) < target_mesh.vertices.size () &&
+                   target.region.contains (target_mesh.vertices[std::size_t (vertex)].getVector3fMap ());
+  }
+  return surviving;
 }
 
 /** \brief printf's text of format and its arguments. */
@@ -255,8 +337,12 @@ checkPerturbation (const EvaluationOptions& options, std::string& error)
             std::to_string (max_evaluation_samples) + " an evaluation takes";
   else if (!(options.density.ratio >= 1.0) || !std::isfinite (options.density.ratio))
     error = "the density ratio must be a finite number of at least 1";
-  else if (options.partial != PartialKind::NONE && options.task == EvaluationTask::SYMMETRY)
-    error = "partial shapes are evaluated for matching only";
+  else if (options.partial_targets && options.task == EvaluationTask::SYMMETRY)
+    error = "a symmetry map's target is its source's mirror image: it has no partial target of its own";
+  else if (options.partial_targets && options.partial == PartialKind::NONE)
+    error = "partial targets need partial sources (a partial kind)";
+  else if (std::isnan (options.learned_max_distance) || options.learned_max_distance < 0.0f)
+    error = "the largest descriptor distance of a kept match must be a number of at least 0";
   else
     return true;
   return false;
@@ -271,7 +357,8 @@ perturbationLabel (const EvaluationOptions& options)
   if (options.resample > 0)
     label += " resample " + std::to_string (options.resample) + (options.density.uneven ? " uneven" : "");
   if (options.partial != PartialKind::NONE)
-    label += " partial " + partialKindName (options.partial);
+    label += std::string (options.partial_targets ? " partial to partial " : " partial ") +
+             partialKindName (options.partial);
   if (!label.empty () && options.motion_seed != 0)
     label += " seed " + std::to_string (options.motion_seed);
   return label;
@@ -287,7 +374,7 @@ makeEvaluationInput (const DatasetShape& shape, std::size_t shape_index, const E
   // the same whatever the other options are.
   Random shape_random (motionSeed (options.motion_seed, shape_index));
   Random sampling_random (shape_random.next ()), motion_random (shape_random.next ()),
-      partial_random (shape_random.next ());
+      partial_random (shape_random.next ()), target_random (shape_random.next ());
   EvaluationInput out;
   if (options.resample > 0) {
     const std::vector<int> row_of_vertex = rowOfVertex (shape);
@@ -318,11 +405,13 @@ makeEvaluationInput (const DatasetShape& shape, std::size_t shape_index, const E
     error = "no points to give the methods";
     return false;
   }
-  if (as_source && options.partial != PartialKind::NONE) {
+  if (options.partial != PartialKind::NONE && (as_source || options.partial_targets)) {
     PartialRegion region;
-    if (!drawPartialRegion (shape.vertices, shape.triangles, options.partial, partial_random, region, error) ||
+    if (!drawPartialRegion (shape.vertices, shape.triangles, options.partial,
+                            as_source ? partial_random : target_random, region, error) ||
         !keepRegion (region, out, error))
       return false;
+    out.region = std::move (region);
   }
   if (options.noisy)
     addGaussianNoise (out.points, faustNoiseSigma (shape.vertices), noiseSeed (options.noise_seed, shape_index));
@@ -455,13 +544,36 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
   if (!checkPerturbation (options, error))
     return false;
   const bool symmetry = options.task == EvaluationTask::SYMMETRY;
-  const std::vector<EvaluationPair>& jobs = plan.pairs;
   const std::vector<DescriptorMethod>& methods = options.methods;
   std::vector<Shape> shapes;
   if (!loadShapes (dataset, plan, options, shapes, error))
     return false;
   EvaluationResult out;
   out.task = options.task;
+  out.planned_pairs = plan.pairs.size ();
+  // Per pair, which of the source's measured points have a true match in the target's
+  // input; partial to partial, the pairs of too little or too much overlap are left out.
+  std::vector<EvaluationPair> jobs;
+  std::vector<std::vector<bool>> surviving;
+  for (const EvaluationPair& pair : plan.pairs) {
+    const Shape& source = shapes[pair.source];
+    const Shape& target = shapes[pair.target];
+    // A symmetry map's target is the source's own mirror image: its partner must be kept.
+    std::vector<bool> kept = survivingPoints (source.sourceInput (), symmetry ? source.sourceInput () : target.input,
+                                              target.mesh, symmetry ? target.mesh.symmetry_rows : target.mesh.rows);
+    const double overlap =
+        kept.empty () ? 0.0 : double (std::count (kept.begin (), kept.end (), true)) / double (kept.size ());
+    if (options.partial_targets && !(overlap >= partial_min_overlap && overlap <= partial_max_overlap))
+      continue;
+    jobs.push_back (pair);
+    surviving.push_back (std::move (kept));
+    out.overlaps.push_back (overlap);
+  }
+  if (jobs.empty ()) {
+    error = "no pair has an overlap within [" + formatted ("%.1f", partial_min_overlap) + ", " +
+            formatted ("%.1f", partial_max_overlap) + "]";
+    return false;
+  }
   out.pairs = jobs;
   for (const Shape& shape : shapes)
     out.shape_names.push_back (shape.mesh.name);
@@ -479,8 +591,8 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
     for (std::size_t s = 0; s < shapes.size (); ++s) {
       const Clock::time_point start = Clock::now ();
       if (!describeShape (methods[m], shapes[s], false, false, options.descriptors, descriptors[m][s], error) ||
-          (symmetry &&
-           !describeShape (methods[m], shapes[s], true, false, options.descriptors, mirror_descriptors[m][s], error)) ||
+          (symmetry && !describeShape (methods[m], shapes[s], true, bool (shapes[s].partial_cloud), options.descriptors,
+                                       mirror_descriptors[m][s], error)) ||
           (shapes[s].partial_cloud && !describeShape (methods[m], shapes[s], false, true, options.descriptors,
                                                       partial_descriptors[m][s], error))) {
         error = descriptorMethodName (methods[m]) + ", shape " + shapes[s].mesh.name + ": " + error;
@@ -491,17 +603,23 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
     }
   }
   if (options.zoomout) {
-    // A rigid motion keeps the mesh Laplacian; noisy, resampled or partial inputs are clouds.
-    const bool mesh_basis =
-        options.mesh_basis && !options.noisy && options.resample == 0 && options.partial == PartialKind::NONE;
+    // A rigid motion keeps the mesh Laplacian, and a partial source has the part of the mesh
+    // it keeps; noisy or resampled inputs are clouds.
+    const bool mesh_basis = options.mesh_basis && !options.noisy && options.resample == 0;
     const std::string stage = std::string (mesh_basis ? "mesh" : "cloud") + " Laplacian bases";
+    const int count = options.zoomout_options.k_end;
     report (stage, 0, shapes.size ());
     for (std::size_t s = 0; s < shapes.size (); ++s) {
       const Clock::time_point start = Clock::now ();
-      if (!computeShapeBasis (*shapes[s].cloud, mesh_basis ? shapes[s].mesh.triangles : std::vector<Eigen::Vector3i> (),
-                              options.zoomout_options.k_end, shapes[s].basis, error) ||
-          (shapes[s].partial_cloud && !computeShapeBasis (*shapes[s].partial_cloud, {}, options.zoomout_options.k_end,
-                                                          shapes[s].partial_basis, error))) {
+      Shape& shape = shapes[s];
+      const bool whole = !options.partial_targets;
+      if (!(mesh_basis && !whole
+                ? keptMeshBasis (shape.mesh, shape.input, count, shape.basis, error)
+                : computeShapeBasis (*shape.cloud, mesh_basis ? shape.mesh.triangles : std::vector<Eigen::Vector3i> (),
+                                     count, shape.basis, error)) ||
+          (shape.partial_cloud &&
+           !(mesh_basis ? keptMeshBasis (shape.mesh, shape.partial_input, count, shape.partial_basis, error)
+                        : computeShapeBasis (*shape.partial_cloud, {}, count, shape.partial_basis, error)))) {
         error = "shape " + shapes[s].mesh.name + ": " + error;
         return false;
       }
@@ -567,17 +685,31 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
       std::vector<int> map;
       const Eigen::MatrixXf& from =
           source.partial_cloud ? partial_descriptors[m][jobs[j].source] : descriptors[m][jobs[j].source];
-      nearestRows (from, symmetry ? mirror_descriptors[m][t] : descriptors[m][t], map);
+      const Eigen::MatrixXf& to = symmetry ? mirror_descriptors[m][t] : descriptors[m][t];
+      nearestRows (from, to, map);
+      // The answers: a learned match farther than the largest distance is "no match".
+      std::vector<int> answered (source.sourceInput ().measured.size ()), partner (answered.size ());
+      const bool refuses = methods[m] == DescriptorMethod::LEARNED && std::isfinite (options.learned_max_distance);
+      for (std::size_t i = 0; i < answered.size (); ++i) {
+        const int point = source.sourceInput ().measured[i];
+        const int match = map[std::size_t (point)];
+        answered[i] =
+            refuses && (from.row (point) - to.row (match)).norm () > options.learned_max_distance ? no_match : match;
+        partner[i] = surviving[j][i] ? 0 : no_match;
+      }
+      const MatchAnswers answers = countMatchAnswers (answered, partner);
       for (std::size_t v = 0; v < variants.size (); ++v) {
         if (variants[v].method != m)
           continue;
         std::vector<float>& errors = job_errors[j * variants.size () + v];
         // The refined variant follows the raw one: it refines the map the raw one measured.
-        const bool refined = !variants[v].zoomout ||
-                             zoomOut (source.sourceBasis (), shapes[t].basis, options.zoomout_options, map, job_error);
+        const bool refined =
+            !variants[v].zoomout || zoomOut (source.sourceBasis (), symmetry ? source.sourceBasis () : shapes[t].basis,
+                                             options.zoomout_options, map, job_error);
         const double job_seconds = secondsSince (job_start);
         if (!refined ||
-            !measurePair (measure, map, source.sourceInput (), shapes[t].input, truth_rows, errors, job_error)) {
+            !measurePair (measure, map, source.sourceInput (), symmetry ? source.sourceInput () : shapes[t].input,
+                          truth_rows, surviving[j], errors, job_error)) {
 #pragma omp critical
           if (failure.empty ())
             failure = source.mesh.name + " -> " + target.name + ": " + job_error;
@@ -586,6 +718,11 @@ evaluateMatches (const DatasetDescription& dataset, const EvaluationPlan& plan, 
 #pragma omp critical
         {
           variants[v].match_seconds += job_seconds;
+          MatchAnswers& sum = variants[v].answers;
+          sum.matched_with_partner += answers.matched_with_partner;
+          sum.unmatched_with_partner += answers.unmatched_with_partner;
+          sum.matched_without_partner += answers.matched_without_partner;
+          sum.unmatched_without_partner += answers.unmatched_without_partner;
           variants[v].pair_means[j] = meanError (errors);
           variants[v].pair_medians[j] = medianError (errors);
         }
@@ -628,13 +765,26 @@ evaluationTable (const EvaluationResult& result, const std::string& label)
 {
   const bool symmetry = result.task == EvaluationTask::SYMMETRY;
   const std::string task = evaluationTaskName (result.task);
+  // Where some points have no true match, how the methods' answers fare against that truth.
+  const bool answers = std::any_of (result.variants.begin (), result.variants.end (), [] (const EvaluationVariant& v) {
+    return v.answers.matched_without_partner + v.answers.unmatched_without_partner > 0;
+  });
   std::string table = std::string ("\n| dataset | task | method | ") + (symmetry ? "shapes" : "pairs") +
                       " | mean x100 | paper unit (x1000) | median x100 | s per " + (symmetry ? "shape" : "pair") +
-                      " |\n|---|---|---|---|---|---|---|---|\n";
+                      (answers ? " | matches kept | precision | recall" : "") +
+                      " |\n|---|---|---|---|---|---|---|---|" + (answers ? "---|---|---|" : "") + "\n";
   for (const EvaluationVariant& variant : result.variants) {
-    table += formatted ("| %s | %s | %s | %zu | %.2f | %.1f | %.2f | %.2f |\n", label.c_str (), task.c_str (),
+    table += formatted ("| %s | %s | %s | %zu | %.2f | %.1f | %.2f | %.2f |", label.c_str (), task.c_str (),
                         variant.name.c_str (), result.pairs.size (), 100.0 * variant.mean, 1000.0 * variant.mean,
                         100.0 * variant.median, variant.seconds_per_pair);
+    const MatchAnswers& a = variant.answers;
+    const std::size_t all =
+        a.matched_with_partner + a.matched_without_partner + a.unmatched_with_partner + a.unmatched_without_partner;
+    if (answers)
+      table += formatted (" %.3f | %.3f | %.3f |",
+                          all ? double (a.matched_with_partner + a.matched_without_partner) / double (all) : 0.0,
+                          a.precision (), a.recall ());
+    table += "\n";
   }
   return table;
 }

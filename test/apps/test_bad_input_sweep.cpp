@@ -213,9 +213,14 @@ TEST_F (BadInputSweep, TruthMaps)
 {
   const std::string outputs = " -map " + output ("m.map") + " -colored " + output ("c.ply");
   const std::string pair = " -model " + input ("good.model") + " " + input ("good.ply") + " " + input ("good.ply");
-  const std::vector<BadFile> maps = {{"missing", std::nullopt}, {"empty", ""},       {"junk", junk ()},
-                                     {"short", "0\n1\n2\n"},    {"nan", "nan\n"},    {"negative", "-2\n"},
-                                     {"beyond", [] {
+  const std::vector<BadFile> maps = {{"missing", std::nullopt},
+                                     {"empty", ""},
+                                     {"junk", junk ()},
+                                     {"short", "0\n1\n2\n"},
+                                     {"nan", "nan\n"},
+                                     {"negative", "-2\n"},
+                                     {"beyond",
+                                      [] {
                                         std::string map;
                                         for (int i = 0; i < 60; ++i)
                                           map += std::to_string (i + 100) + "\n";
@@ -245,8 +250,8 @@ TEST_F (BadInputSweep, DatasetFolders)
       " -csv " + output ("e.csv") + " -curve " + output ("e_curve.csv") + " -svg " + output ("e.svg");
   const std::string training = " -objective unsup -iterations 1 -points 24 -pairs 2 -validation_shapes 2 "
                                "-validation_pairs 1 -validation_rows 10 -log " +
-                               output ("t.csv") + " -plot " + output ("t") + " -checkpoint " +
-                               output ("t.checkpoint") + " " + output ("t.model");
+                               output ("t.csv") + " -plot " + output ("t") + " -checkpoint " + output ("t.checkpoint") +
+                               " " + output ("t.model");
   int copies = 0;
   // A copy of the ten-shape dataset with one file replaced by bad (or removed); r8 and r9
   // are its test shapes, which the evaluation reads, r0 to r7 the ones training reads.
@@ -270,7 +275,7 @@ TEST_F (BadInputSweep, DatasetFolders)
     expectRefused (TRAIN_APP, damaged ("off/r3.off", bad) + training, "r3");
   }
   const std::vector<BadFile> rows = {{"missing", std::nullopt}, {"empty", ""},         {"junk", junk ()},
-                                     {"short", "1\n2\n"},      {"zero_based", "0\n"}, {"beyond", "100000\n"}};
+                                     {"short", "1\n2\n"},       {"zero_based", "0\n"}, {"beyond", "100000\n"}};
   for (const BadFile& bad : rows) {
     evaluate (damaged ("corres/r9.vts", bad), "r9");
     expectRefused (TRAIN_APP, damaged ("corres/r5.vts", bad) + training, "r5");
@@ -315,10 +320,10 @@ TEST_F (BadInputSweep, WrongFlagValues)
   const std::vector<std::string> numbers = {"abc", "nan", "inf", "-inf", "1e999", "-1", "12abc", ""};
   for (const std::string& value : numbers) {
     for (const std::string flag : {"-max_distance", "-threads", "-zoomout_k1"})
-      expectRefused (MATCH_APP, flag + " '" + value + "'" + (flag == std::string ("-zoomout_k1") ? " -zoomout" : "") +
-                                    match,
+      expectRefused (MATCH_APP,
+                     flag + " '" + value + "'" + (flag == std::string ("-zoomout_k1") ? " -zoomout" : "") + match,
                      flag);
-    for (const std::string flag : {"-threads", "-zoomout_k0", "-zoomout_step"})
+    for (const std::string flag : {"-threads", "-zoomout_k0", "-zoomout_step", "-max_distance"})
       expectRefused (SYMMETRY_APP, flag + " '" + value + "' -zoomout" + symmetry, flag);
     for (const std::string flag : {"-points", "-seed", "-pose", "-max_angle"})
       expectRefused (FIGURE_APP, flag + " '" + value + "' " + output ("f.ply"), flag);
@@ -330,14 +335,30 @@ TEST_F (BadInputSweep, WrongFlagValues)
   test::icosphere (1, sphere, triangles);
   const std::string folder = " -folder " + test::writeRemeshed (root_ / "data", sphere, triangles).string () + " ";
   for (const std::string& value : numbers) {
-    for (const std::string flag : {"-pairs", "-threads", "-normal_radius", "-fpfh_radius", "-shot_radius",
-                                   "-noise_seed"})
-      expectRefused (EVAL_APP, flag + " '" + value + "'" + folder + "-method trivial,fpfh,shot -csv " + output ("e.csv"),
-                     flag);
-    for (const std::string flag : {"-lr", "-gamma", "-tau", "-k", "-pairs", "-points", "-iterations", "-minutes",
-                                   "-comm_rows", "-noise", "-outliers", "-scale", "-rotation", "-mirror", "-partial",
+    for (const std::string flag :
+         {"-pairs", "-threads", "-normal_radius", "-fpfh_radius", "-shot_radius", "-noise_seed", "-max_distance"})
+      expectRefused (EVAL_APP,
+                     flag + " '" + value + "'" + folder + "-method trivial,fpfh,shot -csv " + output ("e.csv"), flag);
+    for (const std::string flag : {"-lr",
+                                   "-gamma",
+                                   "-tau",
+                                   "-k",
+                                   "-pairs",
+                                   "-points",
+                                   "-iterations",
+                                   "-minutes",
+                                   "-comm_rows",
+                                   "-noise",
+                                   "-outliers",
+                                   "-scale",
+                                   "-rotation",
+                                   "-mirror",
+                                   "-partial",
                                    "-validate_every",
-                                   "-checkpoint_every", "-seed", "-threads", "-memory_limit"})
+                                   "-checkpoint_every",
+                                   "-seed",
+                                   "-threads",
+                                   "-memory_limit"})
       expectRefused (TRAIN_APP, flag + " '" + value + "'" + folder + output ("t.model"), flag);
   }
   // Words where a word is wanted, but not one of the right ones.
@@ -355,8 +376,8 @@ TEST_F (BadInputSweep, AnUnwritableOutputStopsTheProgramBeforeItWritesAnything)
 {
   const std::string model = " -model " + input ("good.model") + " ", shape = input ("good.ply");
   const std::string nowhere = (root_ / "out" / "none").string ();
-  expectRefused (MATCH_APP, model + "-map " + output ("m.map") + " -colored " + nowhere + "/c.ply " + shape + " " + shape,
-                 "none");
+  expectRefused (MATCH_APP,
+                 model + "-map " + output ("m.map") + " -colored " + nowhere + "/c.ply " + shape + " " + shape, "none");
   expectRefused (SYMMETRY_APP, model + "-colored " + output ("c.ply") + " -map " + nowhere + "/m.map " + shape, "none");
   expectRefused (FIGURE_APP, "-points 50 -symmetry " + nowhere + "/s.map " + output ("f.ply"), "none");
   expectRefused (TRAIN_SYNTHETIC_APP, "-iterations 1 " + nowhere + "/s.model", "none");

@@ -182,6 +182,8 @@ TEST_F (EvalAppTest, BadInputGetsOneLineAndFailure)
   expectFailure (folder + " -density uneven", "-density needs -resample N");
   expectFailure (folder + " -resample 100 -density patchy", "-density must be uniform or uneven");
   expectFailure (folder + " -resample 100 -zoomout -zoomout_basis mesh", "resampled inputs are clouds");
+  expectFailure (folder + " -method trivial -partial_targets", "partial targets need partial sources");
+  expectFailure (folder + " -method learned -partial cuts -max_distance -1", "-max_distance must be at least 0");
   expectFailure (folder + " -bogus 1", "unknown option");
   expectFailure (folder + " extra.off", "no file arguments");
   expectFailure (folder + " -method trivial -csv " + (root_ / "no" / "such" / "dir.csv").string (), "no folder");

@@ -60,6 +60,21 @@ public:
     matcher_.setNumberOfThreads (threads);
   }
 
+  /** \brief Largest Euclidean distance between a point's descriptor and its partner's in the
+   * mirror image (default: no limit); a point whose nearest one is farther, as when its
+   * partner is missing from a partial cloud, gets no correspondence and -1 in the map.
+   */
+  void
+  setMaxDescriptorDistance (float distance)
+  {
+    matcher_.setMaxDescriptorDistance (distance);
+  }
+  float
+  getMaxDescriptorDistance () const
+  {
+    return matcher_.getMaxDescriptorDistance ();
+  }
+
   /** \brief How the cloud and its mirror image are turned (EmbeddingEstimation::setFrameChoice). */
   void
   setFrameChoice (FrameChoice choice)

@@ -9,11 +9,13 @@
 #include <pcl/symmatch/eigen_abi.h>
 #include <pcl/symmatch/evaluation/descriptor_methods.h>
 #include <pcl/symmatch/evaluation/geodesic_error.h>
+#include <pcl/symmatch/evaluation/map_error.h>
 #include <pcl/symmatch/matching/zoomout.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -135,10 +137,26 @@ struct EvaluationOptions
   /** \brief Each source is partial (doc/evaluation.md, "Partial shapes"): only its points
    * that a region of drawPartialRegion of this kind keeps, drawn on its clean mesh; targets
    * stay whole. Errors are measured at the source's kept points, on the target's whole mesh.
-   * With partial sources every input is refined on its cloud Laplacian whatever mesh_basis
-   * says. MATCH only.
+   * With ZoomOut on the mesh Laplacian, a partial source's basis is that of the triangles
+   * it keeps whole. For SYMMETRY the mirror image is of the partial shape, and errors are
+   * measured at the kept points whose partner is kept too.
    */
   PartialKind partial = PartialKind::NONE;
+  /** \brief Partial to partial: each target, too, is only the part a region of the same kind
+   * keeps (drawn on its clean mesh from the fourth number of its motion generator). Errors
+   * are measured at the source's points whose true match the target kept, and only pairs
+   * whose overlap (the fraction of the source's measured points that have one) is within
+   * [partial_min_overlap, partial_max_overlap] are evaluated. Needs partial.
+   */
+  bool partial_targets = false;
+  /** \brief For a LEARNED method, the largest descriptor distance of a kept match (as
+   * EmbeddingCorrespondenceEstimation::setMaxDescriptorDistance, whose correspondences carry
+   * its square); a source point whose nearest target descriptor is farther is answered "no
+   * match". Measured against which
+   * points have a true match (EvaluationVariant::answers); the errors are those of the
+   * nearest-descriptor map, every point answered. Infinity: no point is refused.
+   */
+  float learned_max_distance = std::numeric_limits<float>::infinity ();
   /** \brief The base seed of the rotations, translations, samples and partial regions: shape
    * k draws them from motionSeed (motion_seed, k), whichever pairs are evaluated.
    */
@@ -192,6 +210,10 @@ struct EvaluationInput
    * row of its vertex (rowOfVertex).
    */
   std::vector<int> measured_rows;
+  /** \brief The region the input was cut to (the whole space for a whole input), on the
+   * clean mesh's coordinates.
+   */
+  PartialRegion region;
   /** \brief The rigid motion of the input: points = rotation * p + translation for the
    * unmoved p (the vertices or samples, noisy for faust_n); the identity without rotation.
    */
@@ -204,7 +226,8 @@ struct EvaluationInput
  * vertices, or options.resample samples of its surface (drawn from a generator seeded by the
  * first number of Random (motionSeed (options.motion_seed, shape_index))); for a source
  * (as_source) with options.partial, only those of them that the partial region keeps (drawn
- * on the clean mesh from a generator seeded by the third number); then with options.noisy
+ * on the clean mesh from a generator seeded by the third number), and for a target with
+ * options.partial_targets those that a region drawn from the fourth number keeps; then with options.noisy
  * the FAUST-N noise (of the mesh's height, noiseSeed (options.noise_seed, shape_index)); then
  * the motion of options.rotation about the centroid of those points (from a generator seeded
  * by the second number). Returns false with a one-line reason (checkPerturbation, a mesh that
@@ -213,6 +236,12 @@ struct EvaluationInput
 bool
 makeEvaluationInput (const DatasetShape& shape, std::size_t shape_index, const EvaluationOptions& options,
                      EvaluationInput& input, std::string& error, bool as_source = false);
+
+/** \brief The overlaps partial to partial pairs are evaluated within
+ * (EvaluationOptions::partial_targets).
+ */
+constexpr double partial_min_overlap = 0.3;
+constexpr double partial_max_overlap = 0.9;
 
 /** \brief A method, raw or refined by ZoomOut, and what it measured.
  * \ingroup symmatch
@@ -233,6 +262,11 @@ struct EvaluationVariant
   double median = 0.0;
   /** \brief accuracyCurve of the errors of all pairs' points. */
   std::vector<double> curve;
+  /** \brief Its answers against the truth of which measured points have a match, summed
+   * over the pairs: every point is matched, but for a LEARNED method with a finite
+   * EvaluationOptions::learned_max_distance.
+   */
+  MatchAnswers answers;
   /** \brief Seconds of matching (and refining), summed over the pairs. */
   double match_seconds = 0.0;
   /** \brief What a user waits for one pair: both shapes described (and their bases), then
@@ -249,8 +283,16 @@ struct EvaluationResult
   EvaluationTask task = EvaluationTask::MATCH;
   /** \brief The names of the plan's shapes. */
   std::vector<std::string> shape_names;
-  /** \brief The plan's pairs. */
+  /** \brief The pairs evaluated: the plan's, but for partial targets those within the
+   * overlaps evaluated.
+   */
   std::vector<EvaluationPair> pairs;
+  /** \brief Per pair, the fraction of the source's measured points that have a true match
+   * in the target's input (1 unless targets are partial).
+   */
+  std::vector<double> overlaps;
+  /** \brief The pairs of the plan, before those outside the overlaps were left out. */
+  std::size_t planned_pairs = 0;
   /** \brief Every method, and after each its "+zo" variant when refined. */
   std::vector<EvaluationVariant> variants;
   /** \brief Seconds of each method's descriptors, summed over the shapes. */
