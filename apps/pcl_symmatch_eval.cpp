@@ -65,6 +65,7 @@ printUsage (const char* program)
               "                       its own); pairs of 30-90 %% overlap, errors where a true match is kept\n"
               "  -max_distance F      learned matches farther apart in descriptor space answer \"no match\";\n"
               "                       their precision and recall are reported (default: every point matched)\n"
+              "  -no_match            -max_distance of the default model's measured threshold\n"
               "  -motion_seed N       base seed of the rotations, translations, samples and cuts (default 0)\n"
               "  -split S             test (default) or train: the shapes evaluated\n"
               "  -pairs N             only N of the pairs (or shapes), evenly spread over the list\n"
@@ -136,7 +137,7 @@ readPerturbation (int argc, char** argv, EvaluationOptions& evaluation)
   parseInputRotation (rotation, evaluation.rotation);
   parsePartialKind (partial, evaluation.partial);
   evaluation.partial_targets = find_switch (argc, argv, "-partial_targets");
-  if (!program::readOption (argc, argv, "-max_distance", 0.0f, evaluation.learned_max_distance))
+  if (!program::readMaxDistance (argc, argv, evaluation.learned_max_distance))
     return false;
   evaluation.resample = std::size_t (resample);
   evaluation.density.uneven = density == "uneven";
@@ -192,9 +193,9 @@ main (int argc, char** argv)
       "-normal_radius", "-fpfh_radius", "-shot_radius", "-zoomout_basis", "-noise_seed", "-rotate",
       "-resample",      "-density",     "-motion_seed", "-split",         "-pairs",      "-cache",
       "-csv",           "-curve",       "-svg",         "-threads",       "-partial",    "-max_distance"};
-  const int status =
-      program::parseArguments (argc, argv, program::withZoomOutOptions (options),
-                               {"-zoomout", "-aligned", "-partial_targets"}, 0, "no file arguments", printUsage, files);
+  const int status = program::parseArguments (argc, argv, program::withZoomOutOptions (options),
+                                              {"-zoomout", "-aligned", "-partial_targets", "-no_match"}, 0,
+                                              "no file arguments", printUsage, files);
   if (status >= 0)
     return status;
 

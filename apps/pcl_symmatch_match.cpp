@@ -33,14 +33,15 @@ printUsage (const char* program)
               "  -colored FILE.ply  source and target side by side, corresponding points in one colour\n"
               "  -truth FILE        the true map (same format as -map): report the mean error\n"
               "  -reciprocal        keep only mutual nearest neighbours\n"
-              "  -max_distance F    largest descriptor distance of a match\n"
+              "%s"
               "  -aligned           the shapes already stand as the model's training shapes did: keep\n"
               "                     their own axes (a model trained with -frame principal otherwise\n"
               "                     finds each shape's frame itself)\n"
               "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
-              program, program::defaultModelText (getDefaultModelPath ()).c_str (), program::zoomout_usage);
+              program, program::defaultModelText (getDefaultModelPath ()).c_str (), program::max_distance_usage,
+              program::zoomout_usage);
 }
 
 }  // namespace
@@ -51,7 +52,7 @@ main (int argc, char** argv)
   std::vector<std::string> files;
   const int status = program::parseArguments (
       argc, argv, program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-max_distance", "-threads"}),
-      {"-reciprocal", "-aligned", "-zoomout"}, 2, "a source and a target shape", printUsage, files);
+      {"-reciprocal", "-aligned", "-zoomout", "-no_match"}, 2, "a source and a target shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path;
@@ -60,7 +61,7 @@ main (int argc, char** argv)
   parse_argument (argc, argv, "-map", map_path);
   parse_argument (argc, argv, "-colored", colored_path);
   parse_argument (argc, argv, "-truth", truth_path);
-  if (!program::readOption (argc, argv, "-max_distance", 0.0f, max_distance))
+  if (!program::readMaxDistance (argc, argv, max_distance))
     return 1;
   int threads;
   bool zoomout;

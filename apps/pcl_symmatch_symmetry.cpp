@@ -30,8 +30,7 @@ printUsage (const char* program)
               "  -map FILE          one line per point: the 0-based index of its symmetric point (-1: none)\n"
               "  -colored FILE.ply  the shape with symmetric points in one colour\n"
               "  -truth FILE        the true self-map (same format as -map): report the mean error\n"
-              "  -max_distance F    largest descriptor distance of a point to its partner: a point whose\n"
-              "                     partner is farther (missing from a partial shape) gets -1\n"
+              "%s"
               "  -axis x|y|z        the axis the shape is reflected along (default x; any serves a model\n"
               "                     trained with -frame principal)\n"
               "  -aligned           the shape already stands as the model's training shapes did: keep\n"
@@ -39,7 +38,8 @@ printUsage (const char* program)
               "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
-              program, program::defaultModelText (getDefaultSymmetryModelPath ()).c_str (), program::zoomout_usage);
+              program, program::defaultModelText (getDefaultSymmetryModelPath ()).c_str (), program::max_distance_usage,
+              program::zoomout_usage);
 }
 
 }  // namespace
@@ -51,7 +51,7 @@ main (int argc, char** argv)
   const int status = program::parseArguments (
       argc, argv,
       program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-axis", "-max_distance", "-threads"}),
-      {"-aligned", "-zoomout"}, 1, "one shape", printUsage, files);
+      {"-aligned", "-zoomout", "-no_match"}, 1, "one shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultSymmetryModelPath (), map_path, colored_path, truth_path, axis_name = "x";
@@ -66,7 +66,7 @@ main (int argc, char** argv)
     return 1;
   }
   float max_distance = -1;
-  if (!program::readOption (argc, argv, "-max_distance", 0.0f, max_distance))
+  if (!program::readMaxDistance (argc, argv, max_distance))
     return 1;
   int threads;
   bool zoomout;

@@ -84,6 +84,10 @@ printUsage (const char* program)
               "  -resume               continue the run of the checkpoint\n"
               "  -init FILE            start from this model's weights instead of random ones\n"
               "                        (fine-tuning; same -k; not with -resume)\n"
+              "  -reference_only       with -init and -frame principal: no training; write the initial\n"
+              "                        model with the reference embeddings its frames are chosen by made\n"
+              "                        anew from these training shapes, as a run ending there would\n"
+              "                        (brings a model of an earlier build to this build's frame choice)\n"
               "  -log FILE             CSV log (default: <output>.csv)\n"
               "  -plot PREFIX          loss and validation curves as PREFIX_loss.svg, PREFIX_validation.svg\n"
               "                        (default: <output> without .model)\n"
@@ -105,6 +109,7 @@ struct Settings
   int validation_shapes = 8, validation_pairs = 20, validation_rows = 1000;
   double memory_limit = 0.9 * program::physicalMemoryGb ();
   EmbeddingModel::Ptr initial;
+  bool reference_only = false;
   InputNormalization::Mode frame = InputNormalization::Mode::CENTROID_RMS;
 };
 
@@ -113,44 +118,45 @@ int
 readSettings (int argc, char** argv, Settings& settings)
 {
   std::vector<std::string> files;
-  const int status = program::parseArguments (argc, argv,
-                                              {"-data",
-                                               "-dataset",
-                                               "-folder",
-                                               "-objective",
-                                               "-nn_loss",
-                                               "-gamma",
-                                               "-tau",
-                                               "-k",
-                                               "-lr",
-                                               "-schedule",
-                                               "-pairs",
-                                               "-points",
-                                               "-iterations",
-                                               "-minutes",
-                                               "-comm_rows",
-                                               "-subsampling",
-                                               "-noise",
-                                               "-outliers",
-                                               "-scale",
-                                               "-rotation",
-                                               "-frame",
-                                               "-mirror",
-                                               "-partial",
-                                               "-uneven",
-                                               "-validation_shapes",
-                                               "-validation_pairs",
-                                               "-validation_rows",
-                                               "-validate_every",
-                                               "-checkpoint",
-                                               "-checkpoint_every",
-                                               "-init",
-                                               "-log",
-                                               "-plot",
-                                               "-seed",
-                                               "-threads",
-                                               "-memory_limit"},
-                                              {"-resume"}, 1, "one output model path", printUsage, files);
+  const int status =
+      program::parseArguments (argc, argv,
+                               {"-data",
+                                "-dataset",
+                                "-folder",
+                                "-objective",
+                                "-nn_loss",
+                                "-gamma",
+                                "-tau",
+                                "-k",
+                                "-lr",
+                                "-schedule",
+                                "-pairs",
+                                "-points",
+                                "-iterations",
+                                "-minutes",
+                                "-comm_rows",
+                                "-subsampling",
+                                "-noise",
+                                "-outliers",
+                                "-scale",
+                                "-rotation",
+                                "-frame",
+                                "-mirror",
+                                "-partial",
+                                "-uneven",
+                                "-validation_shapes",
+                                "-validation_pairs",
+                                "-validation_rows",
+                                "-validate_every",
+                                "-checkpoint",
+                                "-checkpoint_every",
+                                "-init",
+                                "-log",
+                                "-plot",
+                                "-seed",
+                                "-threads",
+                                "-memory_limit"},
+                               {"-resume", "-reference_only"}, 1, "one output model path", printUsage, files);
   if (status >= 0)
     return status;
   TrainerOptions& options = settings.trainer;
@@ -253,6 +259,12 @@ readSettings (int argc, char** argv, Settings& settings)
     print_error ("-init: %s\n", error.c_str ());
     return 1;
   }
+  settings.reference_only = find_switch (argc, argv, "-reference_only");
+  if (settings.reference_only &&
+      (!settings.initial || settings.initial->getNormalization ().mode != InputNormalization::Mode::PRINCIPAL_FRAME)) {
+    print_error ("-reference_only remakes the reference of a -init model trained with -frame principal\n");
+    return 1;
+  }
   return -1;
 }
 
@@ -342,6 +354,15 @@ main (int argc, char** argv)
        !trainer.setDataParallel (processes.getRank (), processes.getSize (), processes.getReducer (), error))) {
     print_error ("%s\n", error.c_str ());
     return 1;
+  }
+  if (settings.reference_only) {
+    if (!saveModel (trainer.getModel (), settings.run.output, error)) {
+      print_error ("%s\n", error.c_str ());
+      return 1;
+    }
+    print_info ("wrote %s: the initial model with its reference made from %zu training shapes\n",
+                settings.run.output.c_str (), dataset.train.size () - std::size_t (settings.validation_shapes));
+    return 0;
   }
   // Nothing of a step is allocated yet: refuse one that would not fit.
   const double gigabyte = 1024.0 * 1024.0 * 1024.0, step_gb = trainer.getStepBytes () / gigabyte;

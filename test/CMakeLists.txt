@@ -88,6 +88,10 @@ symmatch_expect_failure(train_synthetic_unwritable "No such file"
   ${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/out.model)
 symmatch_expect_failure(match_bad_zoomout_k1 "-zoomout_k1 (5) must be at least -zoomout_k0 (20)"
   $<TARGET_FILE:pcl_symmatch_match> -zoomout -zoomout_k1 5 a.ply b.ply)
+symmatch_expect_failure(match_no_match_and_max_distance "-no_match sets the largest descriptor distance"
+  $<TARGET_FILE:pcl_symmatch_match> -no_match -max_distance 0.3 a.ply b.ply)
+symmatch_expect_failure(symmetry_no_match_and_max_distance "-no_match sets the largest descriptor distance"
+  $<TARGET_FILE:pcl_symmatch_symmetry> -no_match -max_distance 0.3 a.ply)
 symmatch_expect_failure(eval_bad_rotate "-rotate must be none, yaw or so3, not 'roll'"
   $<TARGET_FILE:pcl_symmatch_eval> -rotate roll)
 symmatch_expect_failure(eval_bad_partial "-partial must be none, cuts, two_cuts or holes, not 'slices'"

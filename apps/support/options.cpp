@@ -1,4 +1,5 @@
 #include "support/options.h"
+#include <pcl/symmatch/embedding_correspondence_estimation.h>
 
 #include <pcl/console/parse.h>
 
@@ -54,6 +55,24 @@ readThreads (int argc, char** argv, int& threads)
   threads = 0;
   return readOption (argc, argv, "-threads", 0, threads);
 }
+
+bool
+readMaxDistance (int argc, char** argv, float& distance)
+{
+  if (pcl::console::find_switch (argc, argv, "-no_match")) {
+    if (pcl::console::find_argument (argc, argv, "-max_distance") >= 0) {
+      pcl::console::print_error ("-no_match sets the largest descriptor distance: give it or -max_distance\n");
+      return false;
+    }
+    distance = default_no_match_distance;
+    return true;
+  }
+  return readOption (argc, argv, "-max_distance", 0.0f, distance);
+}
+
+const char* const max_distance_usage =
+    "  -max_distance F    a point whose nearest descriptor is farther than F answers \"no match\" (-1)\n"
+    "  -no_match          -max_distance of the default model's measured threshold\n";
 
 FrameChoice
 readFrameChoice (int argc, char** argv)

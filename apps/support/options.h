@@ -75,6 +75,16 @@ readThreads (int argc, char** argv, int& threads);
 FrameChoice
 readFrameChoice (int argc, char** argv);
 
+/** \brief Reads -max_distance F, or -no_match for default_no_match_distance, into distance
+ * (left as it is when neither is given: every point matched); false with a one-line error for
+ * a bad number or both at once.
+ */
+bool
+readMaxDistance (int argc, char** argv, float& distance);
+
+/** \brief The usage lines of -max_distance and -no_match. */
+extern const char* const max_distance_usage;
+
 /** \brief This machine's physical memory in GB (GiB), for a default memory limit. */
 double
 physicalMemoryGb ();

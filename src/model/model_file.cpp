@@ -3,6 +3,7 @@
 #include "common/checksum.h"
 #include "common/whole_file.h"
 #include <pcl/symmatch/model_file.h>
+#include <pcl/symmatch/nn/principal_frame.h>
 
 #include <algorithm>
 #include <array>
@@ -23,10 +24,11 @@ static_assert (std::numeric_limits<float>::is_iec559 && sizeof (float) == 4,
                "the model file stores floats as IEEE-754 binary32 bit patterns");
 
 constexpr char kMagic[8] = {'S', 'Y', 'M', 'M', 'A', 'T', 'C', 'H'};
-// Version 2 adds the reference embeddings of a PRINCIPAL_FRAME model; a model without them is
-// written as version 1, byte for byte as before.
+// Version 2 adds the reference embeddings of a PRINCIPAL_FRAME model, version 3 their turned
+// ones too; a model without them is written as version 1, byte for byte as before.
 constexpr std::uint32_t kVersion = 1;
 constexpr std::uint32_t kReferenceVersion = 2;
+constexpr std::uint32_t kTurnedReferenceVersion = 3;
 constexpr std::size_t kHeaderSizeOffset = 12;
 // Caps the architecture lists so that a corrupted header cannot describe absurd networks.
 constexpr std::uint32_t kMaxLayers = 64;
@@ -68,7 +70,7 @@ layoutOf (const PointNetConfig& config)
 bool
 checkContents (const PointNetConfig& config, const InputNormalization& normalization,
                const std::vector<float>& parameters, const std::vector<float>& buffers,
-               const std::vector<float>& reference, std::string& error)
+               const std::vector<float>& reference, const std::vector<float>& turned, std::string& error)
 {
   const auto lists = widthLists (config);
   for (std::size_t l = 0; l < lists.size (); ++l)
@@ -121,6 +123,18 @@ checkContents (const PointNetConfig& config, const InputNormalization& normaliza
   for (std::size_t i = 0; i < reference.size (); ++i)
     if (!std::isfinite (reference[i])) {
       error = "reference value " + std::to_string (i) + " is not finite";
+      return false;
+    }
+  // The turned reference holds the reference's points in each of the other turns.
+  const std::size_t other_turns = principalFrameTurns ().size () - 1;
+  if (!turned.empty () && turned.size () != other_turns * reference.size ()) {
+    error = "the turned reference holds " + std::to_string (turned.size ()) + " values, not " +
+            std::to_string (other_turns) + " times the reference's " + std::to_string (reference.size ());
+    return false;
+  }
+  for (std::size_t i = 0; i < turned.size (); ++i)
+    if (!std::isfinite (turned[i])) {
+      error = "turned reference value " + std::to_string (i) + " is not finite";
       return false;
     }
   // Each hidden layer holds its running means, then its running variances.
@@ -179,14 +193,13 @@ decodeFloats (const std::string& bytes, std::size_t offset, std::size_t count)
   return values;
 }
 
-/** \brief The model's reference embeddings, row after row. */
+/** \brief A matrix's values, row after row. */
 std::vector<float>
-referenceValues (const EmbeddingModel& model)
+rowValues (const Eigen::MatrixXf& matrix)
 {
-  const Eigen::MatrixXf& reference = model.getReference ();
-  std::vector<float> values (std::size_t (reference.size ()));
-  Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> (values.data (), reference.rows (),
-                                                                                     reference.cols ()) = reference;
+  std::vector<float> values (std::size_t (matrix.size ()));
+  Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> (values.data (), matrix.rows (),
+                                                                                     matrix.cols ()) = matrix;
   return values;
 }
 
@@ -199,11 +212,13 @@ serializeModel (const EmbeddingModel& model)
   const PointNetConfig& config = network.getConfig ();
   const std::vector<float>& parameters = network.getParameters ();
   const std::vector<float>& buffers = network.getBuffers ();
-  const std::vector<float> reference = referenceValues (model);
+  const std::vector<float> reference = rowValues (model.getReference ());
+  const std::vector<float> turned = rowValues (model.getTurnedReference ());
   const std::size_t widths = config.point_widths.size () + config.global_widths.size () + config.head_widths.size ();
-  ByteWriter writer (40 + 4 * widths + 28 + 4 * (parameters.size () + buffers.size () + reference.size ()));
+  ByteWriter writer (48 + 4 * widths + 28 +
+                     4 * (parameters.size () + buffers.size () + reference.size () + turned.size ()));
   writer.raw (kMagic, sizeof kMagic);
-  writer.u32 (reference.empty () ? kVersion : kReferenceVersion);
+  writer.u32 (reference.empty () ? kVersion : turned.empty () ? kReferenceVersion : kTurnedReferenceVersion);
   writer.u32 (0);  // header size, patched once the header is written
   for (const auto* list : widthLists (config)) {
     writer.u32 (static_cast<std::uint32_t> (list->size ()));
@@ -220,11 +235,12 @@ serializeModel (const EmbeddingModel& model)
   writer.u64 (buffers.size ());
   for (float value : buffers)
     writer.f32 (value);
-  if (!reference.empty ()) {
-    writer.u64 (reference.size ());
-    for (float value : reference)
-      writer.f32 (value);
-  }
+  for (const std::vector<float>* section : {&reference, &turned})
+    if (!section->empty ()) {
+      writer.u64 (section->size ());
+      for (float value : *section)
+        writer.f32 (value);
+    }
   writer.u32 (crc32 (writer.bytes ().data (), writer.bytes ().size ()));
   return std::move (writer.bytes ());
 }
@@ -245,9 +261,9 @@ deserializeModel (const std::string& bytes, std::string& error)
   std::uint32_t version, header_size;
   if (!reader.skip (sizeof kMagic, "magic") || !reader.u32 (version, "format version"))
     return nullptr;
-  if (version != kVersion && version != kReferenceVersion) {
+  if (version < kVersion || version > kTurnedReferenceVersion) {
     error = "model format version " + std::to_string (version) + ", this build reads " + std::to_string (kVersion) +
-            " and " + std::to_string (kReferenceVersion);
+            " to " + std::to_string (kTurnedReferenceVersion);
     return nullptr;
   }
 
@@ -264,10 +280,10 @@ deserializeModel (const std::string& bytes, std::string& error)
       !reader.u32 (rms_bits, "normalisation scale"))
     return nullptr;
   const std::size_t header_end = reader.position ();
-  std::uint64_t counts[3] = {0, 0, 0};
-  std::size_t offsets[3] = {0, 0, 0};
-  const char* count_names[3] = {"parameter", "buffer", "reference value"};
-  const int sections = version == kReferenceVersion ? 3 : 2;
+  std::uint64_t counts[4] = {0, 0, 0, 0};
+  std::size_t offsets[4] = {0, 0, 0, 0};
+  const char* count_names[4] = {"parameter", "buffer", "reference value", "turned reference value"};
+  const int sections = int (version) + 1;
   for (int s = 0; s < sections; ++s) {
     if (!reader.u64 (counts[s], (std::string (count_names[s]) + " count").c_str ()))
       return nullptr;
@@ -317,11 +333,13 @@ deserializeModel (const std::string& bytes, std::string& error)
   std::vector<float> parameters = decodeFloats (bytes, offsets[0], counts[0]);
   std::vector<float> buffers = decodeFloats (bytes, offsets[1], counts[1]);
   const std::vector<float> reference = decodeFloats (bytes, offsets[2], counts[2]);
-  if (version == kReferenceVersion && reference.empty ()) {
-    error = "a version 2 model file without reference embeddings";
+  const std::vector<float> turned = decodeFloats (bytes, offsets[3], counts[3]);
+  if ((version >= kReferenceVersion && reference.empty ()) || (version == kTurnedReferenceVersion && turned.empty ())) {
+    error = "a version " + std::to_string (version) + " model file without " +
+            (reference.empty () ? "reference" : "turned reference") + " embeddings";
     return nullptr;
   }
-  if (!checkContents (config, normalization, parameters, buffers, reference, error))
+  if (!checkContents (config, normalization, parameters, buffers, reference, turned, error))
     return nullptr;
 
   // checkContents bounded the network by the file size; only now is it built.
@@ -335,9 +353,12 @@ deserializeModel (const std::string& bytes, std::string& error)
   }
   network.getParameters () = std::move (parameters);
   network.getBuffers () = std::move (buffers);
-  model->setReference (Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> (
-      reference.data (), Eigen::Index (reference.size () / std::size_t (config.embedding_size)),
-      config.embedding_size));
+  const auto rows = [&config] (const std::vector<float>& values) {
+    return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> (
+        values.data (), Eigen::Index (values.size () / std::size_t (config.embedding_size)), config.embedding_size);
+  };
+  model->setReference (rows (reference));
+  model->setTurnedReference (rows (turned));
   return model;
 }
 
@@ -350,13 +371,14 @@ saveModel (const EmbeddingModel& model, const std::string& path, std::string& er
   }
   const PointNet<float>& network = model.getNetwork ();
   std::string reason;
-  if (model.getReference ().size () > 0 && model.getReference ().cols () != model.getEmbeddingSize ()) {
-    error = "refusing to save a model whose reference rows have " + std::to_string (model.getReference ().cols ()) +
-            " values, not the embedding size " + std::to_string (model.getEmbeddingSize ());
-    return false;
-  }
+  for (const Eigen::MatrixXf* rows : {&model.getReference (), &model.getTurnedReference ()})
+    if (rows->size () > 0 && rows->cols () != model.getEmbeddingSize ()) {
+      error = "refusing to save a model whose reference rows have " + std::to_string (rows->cols ()) +
+              " values, not the embedding size " + std::to_string (model.getEmbeddingSize ());
+      return false;
+    }
   if (!checkContents (network.getConfig (), model.getNormalization (), network.getParameters (), network.getBuffers (),
-                      referenceValues (model), reason)) {
+                      rowValues (model.getReference ()), rowValues (model.getTurnedReference ()), reason)) {
     error = "refusing to save a model that could not be loaded: " + reason;
     return false;
   }

@@ -164,38 +164,52 @@ Trainer::setShapes (std::vector<TrainingShape> shapes, std::string& error)
   }
   shapes_ = std::move (shapes);
   orientTrainingShapes (shapes_);
-  updateReference ();
+  reference_current_ = false;
   return true;
 }
 
 void
-Trainer::updateReference ()
+Trainer::refreshReference () const
 {
-  if (model_.getNormalization ().mode != InputNormalization::Mode::PRINCIPAL_FRAME || shapes_.empty ())
+  if (reference_current_ || model_.getNormalization ().mode != InputNormalization::Mode::PRINCIPAL_FRAME ||
+      shapes_.empty ())
     return;
+  // Each shape's points in every turn, each turn a cloud of its own; the turn its orientation
+  // gives is the reference, the others the turned reference.
   const std::size_t count = std::min (shapes_.size (), reference_shapes);
-  std::vector<Eigen::MatrixXf> parts (count);
-  Eigen::Index rows = 0;
+  std::vector<Eigen::MatrixXf> right, turned;
   for (std::size_t i = 0; i < count; ++i) {
     const TrainingShape& shape = shapes_[i * shapes_.size () / count];
     const int n = int (shape.vertices.size ());
     Random random (i);
     const std::vector<int> picked = random.sampleWithoutReplacement (n, std::min (n, reference_points));
-    Eigen::MatrixXf points (Eigen::Index (picked.size ()), 3), input;
+    Eigen::MatrixXf points (Eigen::Index (picked.size ()), 3), embedding;
     for (std::size_t k = 0; k < picked.size (); ++k)
       points.row (Eigen::Index (k)) = shape.vertices[std::size_t (picked[k])].getVector3fMap ().transpose ();
     // Training shapes are finite and have an extent (makeTrainingShape), so neither fails.
-    orientedInput (points, model_.getNormalization (), shape.orientation, input);
-    model_.getNetwork ().embed (input, parts[i], options_.threads);
-    rows += parts[i].rows ();
+    std::vector<InputTransform> candidates;
+    model_.getNormalization ().candidates (points, candidates);
+    const std::size_t oriented = orientedCandidate (candidates, shape.orientation);
+    for (std::size_t c = 0; c < candidates.size (); ++c) {
+      model_.getNetwork ().embed (candidates[c].apply (points), embedding, options_.threads);
+      (c == oriented ? right : turned).push_back (embedding);
+    }
   }
-  Eigen::MatrixXf reference (rows, model_.getEmbeddingSize ());
-  rows = 0;
-  for (const Eigen::MatrixXf& part : parts) {
-    reference.middleRows (rows, part.rows ()) = part;
-    rows += part.rows ();
-  }
-  model_.setReference (reference);
+  const auto stacked = [this] (const std::vector<Eigen::MatrixXf>& parts) {
+    Eigen::Index rows = 0;
+    for (const Eigen::MatrixXf& part : parts)
+      rows += part.rows ();
+    Eigen::MatrixXf out (rows, model_.getEmbeddingSize ());
+    rows = 0;
+    for (const Eigen::MatrixXf& part : parts) {
+      out.middleRows (rows, part.rows ()) = part;
+      rows += part.rows ();
+    }
+    return out;
+  };
+  model_.setReference (stacked (right));
+  model_.setTurnedReference (stacked (turned));
+  reference_current_ = true;
 }
 
 bool
@@ -215,7 +229,7 @@ Trainer::setInitialModel (const EmbeddingModel& model, std::string& error)
     return false;
   }
   copyWeights (model, model_);
-  updateReference ();
+  reference_current_ = false;
   return true;
 }
 
@@ -246,7 +260,7 @@ Trainer::step (LossValues& values, std::string& error)
     return false;
   }
   ++iteration_;
-  updateReference ();
+  reference_current_ = false;
   return true;
 }
 
@@ -268,7 +282,7 @@ Trainer::recordValidation (double error)
     return false;
   best_error_ = error;
   best_iteration_ = iteration_;
-  best_model_ = serializeModel (model_);
+  best_model_ = serializeModel (getModel ());
   return true;
 }
 
@@ -277,7 +291,7 @@ Trainer::getBestModel () const
 {
   std::string error;
   EmbeddingModel::Ptr best = best_model_.empty () ? nullptr : deserializeModel (best_model_, error);
-  return best ? best : std::make_shared<EmbeddingModel> (model_);
+  return best ? best : std::make_shared<EmbeddingModel> (getModel ());
 }
 
 std::string
@@ -289,7 +303,7 @@ Trainer::serializeState () const
   writer.string (options_.describe ());
   writer.u32 (shapesKey (shapes_));
   writer.u64 (iteration_);
-  writer.string (serializeModel (model_));
+  writer.string (serializeModel (getModel ()));
   writer.u64 (adam_.getStep ());
   writer.floats (adam_.getFirstMoment ());
   writer.floats (adam_.getSecondMoment ());
@@ -366,7 +380,7 @@ Trainer::deserializeState (const std::string& bytes, std::string& error)
     return false;
   }
   copyWeights (*model, model_);
-  updateReference ();
+  reference_current_ = false;
   adam_.setStep (adam_step);
   adam_.getFirstMoment () = std::move (first);
   adam_.getSecondMoment () = std::move (second);

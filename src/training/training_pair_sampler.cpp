@@ -182,13 +182,19 @@ orientedInput (const Eigen::MatrixXf& points, const InputNormalization& normaliz
   std::vector<InputTransform> candidates;
   if (!normalization.candidates (points, candidates))
     return false;
+  out = candidates[orientedCandidate (candidates, orientation)].apply (points);
+  return true;
+}
+
+std::size_t
+orientedCandidate (const std::vector<InputTransform>& candidates, const Eigen::Matrix3d& orientation)
+{
   std::size_t nearest = 0;
   for (std::size_t c = 1; c < candidates.size (); ++c)
     if ((candidates[c].rotation * orientation.transpose ()).trace () >
         (candidates[nearest].rotation * orientation.transpose ()).trace ())
       nearest = c;
-  out = candidates[nearest].apply (points);
-  return true;
+  return nearest;
 }
 
 bool

@@ -111,6 +111,23 @@ TEST_F (AppsTest, UnmatchedPointsAreMinusOneInTheMap)
       << result.output;
 }
 
+TEST_F (AppsTest, FarPartnersAnswerNoMatch)
+{
+  // A largest descriptor distance of 0 leaves every point of the mirror image too far: the
+  // symmetry map is all -1. -no_match takes the documented threshold.
+  const test::RunResult none =
+      run (SYMMETRY_APP, synthetic_model_ + "-max_distance 0 -map " + path ("none.map") + " " + path ("a.ply"));
+  ASSERT_EQ (none.status, 0) << none.errors;
+  const std::vector<int> map = readMap (path ("none.map"));
+  ASSERT_EQ (map.size (), 800u);
+  EXPECT_EQ (std::count (map.begin (), map.end (), -1), 800);
+  const test::RunResult kept = run (MATCH_APP, synthetic_model_ + "-no_match -map " + path ("nm.map") + " " +
+                                                   path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (kept.status, 0) << kept.errors;
+  for (int j : readMap (path ("nm.map")))
+    ASSERT_TRUE (j == -1 || (j >= 0 && j < 800)) << j;
+}
+
 TEST_F (AppsTest, SymmetryWritesMapAndPicture)
 {
   const test::RunResult result = run (SYMMETRY_APP, synthetic_model_ + "-map " + path ("a.map") + " -colored " +

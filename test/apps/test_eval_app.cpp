@@ -184,6 +184,7 @@ TEST_F (EvalAppTest, BadInputGetsOneLineAndFailure)
   expectFailure (folder + " -resample 100 -zoomout -zoomout_basis mesh", "resampled inputs are clouds");
   expectFailure (folder + " -method trivial -partial_targets", "partial targets need partial sources");
   expectFailure (folder + " -method learned -partial cuts -max_distance -1", "-max_distance must be at least 0");
+  expectFailure (folder + " -method learned -no_match -max_distance 0.3", "give it or -max_distance");
   expectFailure (folder + " -bogus 1", "unknown option");
   expectFailure (folder + " extra.off", "no file arguments");
   expectFailure (folder + " -method trivial -csv " + (root_ / "no" / "such" / "dir.csv").string (), "no folder");

@@ -244,6 +244,28 @@ TEST_F (TrainAppTest, TwoMpiProcessesTakeTheStepsOfOneProcess)
   EXPECT_EQ (rows, 3);
 }
 
+TEST_F (TrainAppTest, ReferenceOnlyRemakesTheReferenceOfATrainedModel)
+{
+  const std::string folder = "-folder " + folder_ + kSmall + " -frame principal ";
+  ASSERT_EQ (run (folder + "-iterations 2 " + path ("p.model")).status, 0);
+  // A model of an earlier build: its reference, without the turned one.
+  std::string error;
+  const pcl::symmatch::EmbeddingModel::Ptr trained = pcl::symmatch::loadModel (path ("p.model"), error);
+  ASSERT_NE (nullptr, trained) << error;
+  ASSERT_GT (trained->getTurnedReference ().rows (), 0);
+  pcl::symmatch::EmbeddingModel old = *trained;
+  old.setTurnedReference (Eigen::MatrixXf ());
+  ASSERT_TRUE (pcl::symmatch::saveModel (old, path ("old.model"), error)) << error;
+  // Remade from the same shapes: the file training wrote, byte for byte.
+  ASSERT_EQ (run (folder + "-init " + path ("old.model") + " -reference_only " + path ("new.model")).status, 0);
+  EXPECT_EQ (test::readFile (path ("new.model")), test::readFile (path ("p.model")));
+  expectFailure ("-folder " + folder_ + kSmall + " -reference_only " + path ("d.model"),
+                 "-reference_only remakes the reference of a -init model trained with -frame principal");
+  expectFailure ("-folder " + folder_ + kSmall + " -init " + path ("old.model") + " -reference_only " +
+                     path ("d.model"),
+                 "normalises its input otherwise");
+}
+
 TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
 {
   const std::string folder = "-folder " + folder_ + kSmall + " ";

@@ -99,7 +99,7 @@ namespace {
  * the frame of turn `turn` as its reference.
  */
 EmbeddingModel
-principalModel (const Eigen::MatrixXf& points, std::size_t turn)
+principalModel (const Eigen::MatrixXf& points, std::size_t turn, bool turned = false)
 {
   EmbeddingModel model = smallModel ();
   InputNormalization normalization;
@@ -107,9 +107,20 @@ principalModel (const Eigen::MatrixXf& points, std::size_t turn)
   model.setNormalization (normalization);
   std::vector<InputTransform> candidates;
   EXPECT_TRUE (normalization.candidates (points, candidates));
-  Eigen::MatrixXf reference;
-  EXPECT_TRUE (model.getNetwork ().embed (candidates.at (turn).apply (points), reference, 1));
+  Eigen::MatrixXf reference, others (0, model.getEmbeddingSize ());
+  for (std::size_t c = 0; c < candidates.size (); ++c) {
+    Eigen::MatrixXf embedding;
+    EXPECT_TRUE (model.getNetwork ().embed (candidates[c].apply (points), embedding, 1));
+    if (c == turn)
+      reference = embedding;
+    else {
+      others.conservativeResize (others.rows () + embedding.rows (), Eigen::NoChange);
+      others.bottomRows (embedding.rows ()) = embedding;
+    }
+  }
   model.setReference (reference);
+  if (turned)
+    model.setTurnedReference (others);
   return model;
 }
 
@@ -194,13 +205,35 @@ TEST (EmbeddingModel, ChoosesTheFrameItsReferenceWasMadeIn)
   normalization.mode = InputNormalization::Mode::PRINCIPAL_FRAME;
   std::vector<InputTransform> candidates;
   ASSERT_TRUE (normalization.candidates (points, candidates));
-  for (std::size_t turn : {0u, 3u, 6u}) {
-    const EmbeddingModel model = principalModel (points, turn);
-    Eigen::MatrixXf embedding;
-    InputTransform used;
-    ASSERT_TRUE (model.embed (points, embedding, 1, &used));
-    EXPECT_EQ (used.rotation, candidates[turn].rotation) << "turn " << turn;
-  }
+  // By the distance to the reference alone (a model of format version 2), and by the vote
+  // of the points between the reference and the turned one.
+  for (bool turned : {false, true})
+    for (std::size_t turn : {0u, 3u, 6u}) {
+      const EmbeddingModel model = principalModel (points, turn, turned);
+      Eigen::MatrixXf embedding;
+      InputTransform used;
+      ASSERT_TRUE (model.embed (points, embedding, 1, &used));
+      EXPECT_EQ (used.rotation, candidates[turn].rotation) << "turn " << turn << (turned ? ", voting" : "");
+    }
+}
+
+TEST (EmbeddingModel, FrameScoreIsTheShareOfPointsNearerATurnedReference)
+{
+  const SyntheticFigure figure (FigureProportions (), 300, 10);
+  const EmbeddingModel model = principalModel (figure.computePoints (FigurePose ()), 2, true);
+  const Eigen::MatrixXf& right = model.getReference ();
+  const Eigen::MatrixXf& turned = model.getTurnedReference ();
+  ASSERT_EQ (turned.rows (), 7 * right.rows ());
+  EXPECT_EQ (model.frameScore (right), 0.0f);
+  EXPECT_EQ (model.frameScore (turned), 1.0f);
+  Eigen::MatrixXf mixed (4, right.cols ());
+  mixed << right.row (0), right.row (1), right.row (2), turned.row (5);
+  EXPECT_EQ (model.frameScore (mixed), 0.25f);
+  // Without a turned reference: the mean squared distance to the nearest reference row.
+  EmbeddingModel plain = model;
+  plain.setTurnedReference (Eigen::MatrixXf ());
+  EXPECT_NEAR (plain.frameScore (right), 0.0f, 1e-5f);
+  EXPECT_GT (plain.frameScore (turned), 0.0f);
 }
 
 TEST (EmbeddingModel, InputAxesKeepTheCloudsOwnFrame)

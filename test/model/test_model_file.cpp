@@ -308,10 +308,10 @@ TEST_F (ModelFileTest, WrongMagicIsRejected)
 TEST_F (ModelFileTest, NewerVersionIsRejected)
 {
   std::string bytes = bytes_;
-  putU32 (bytes, kVersionAt, 3);
+  putU32 (bytes, kVersionAt, 4);
   fixChecksum (bytes);
   const std::string error = rejection (bytes);
-  EXPECT_NE (std::string::npos, error.find ("model format version 3, this build reads 1 and 2")) << error;
+  EXPECT_NE (std::string::npos, error.find ("model format version 4, this build reads 1 to 3")) << error;
 }
 
 namespace {
@@ -402,6 +402,41 @@ TEST_F (ModelFileTest, AReferenceGoesWithThePrincipalFrameOnly)
   putU32 (v1, kModeAt, 2);
   fixChecksum (v1);
   EXPECT_NE (std::string::npos, rejection (v1).find ("no reference embeddings"));
+}
+
+TEST_F (ModelFileTest, TurnedReferenceFollowsTheReferenceInVersionThree)
+{
+  const EmbeddingModel::Ptr model = principalFrameModel (*model_, 3);
+  const Eigen::MatrixXf turned = principalFrameModel (*model_, 21)->getReference ();  // 7 turns of 3 rows
+  model->setTurnedReference (turned);
+  const std::string bytes = serializeModel (*model);
+  EXPECT_EQ (getU32 (bytes, kVersionAt), 3u);
+  const std::size_t reference_at = buffers_at_ + 4 * model_->getNetwork ().getBuffers ().size ();
+  const std::size_t turned_at = reference_at + 8 + 4 * 12;
+  EXPECT_EQ (getU64 (bytes, turned_at), 21u * 4u);
+  EXPECT_EQ (bytes.size (), turned_at + 8 + 4 * 84 + 4);
+  std::string error;
+  ASSERT_TRUE (saveModel (*model, path_, error)) << error;
+  const EmbeddingModel::Ptr loaded = loadModel (path_, error);
+  ASSERT_NE (nullptr, loaded) << error;
+  EXPECT_TRUE (loaded->getReference ().cwiseEqual (model->getReference ()).all ());
+  EXPECT_TRUE (loaded->getTurnedReference ().cwiseEqual (turned).all ());
+  EXPECT_EQ (serializeModel (*loaded), bytes);
+  for (std::size_t size = turned_at; size < bytes.size (); ++size)
+    EXPECT_NE (std::string::npos, rejection (bytes.substr (0, size)).find ("truncated")) << "at " << size;
+
+  // Not seven turns of the reference's rows, a value that is not finite, or none at all.
+  model->setTurnedReference (turned.topRows (20));
+  EXPECT_FALSE (saveModel (*model, path_, error));
+  EXPECT_NE (std::string::npos, error.find ("not 7 times the reference's 12")) << error;
+  Eigen::MatrixXf bad = turned;
+  bad (2, 1) = std::numeric_limits<float>::infinity ();
+  model->setTurnedReference (bad);
+  EXPECT_FALSE (saveModel (*model, path_, error));
+  EXPECT_NE (std::string::npos, error.find ("turned reference value 9 is not finite")) << error;
+  std::string empty = bytes.substr (0, turned_at) + std::string (8, '\0') + std::string (4, '\0');
+  fixChecksum (empty);
+  EXPECT_NE (std::string::npos, rejection (empty).find ("a version 3 model file without turned reference embeddings"));
 }
 
 TEST_F (ModelFileTest, ChecksumMismatchIsReported)

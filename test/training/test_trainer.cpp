@@ -384,9 +384,14 @@ TEST_F (TrainerTest, APrincipalFrameRunKeepsTheReferenceOfItsCurrentNetwork)
   const Eigen::MatrixXf first = trainer.getModel ().getReference ();
   ASSERT_EQ (first.rows (), 4 * 400);
   ASSERT_EQ (first.cols (), trainer.getModel ().getEmbeddingSize ());
+  // The same points in the other 7 turns: what the choice of a frame weighs it against.
+  const Eigen::MatrixXf first_turned = trainer.getModel ().getTurnedReference ();
+  ASSERT_EQ (first_turned.rows (), 7 * 4 * 400);
+  EXPECT_EQ (trainer.getModel ().frameScore (first), 0.0f);
   LossValues values;
   ASSERT_TRUE (trainer.step (values, error)) << error;
   EXPECT_FALSE (trainer.getModel ().getReference ().isApprox (first));
+  EXPECT_FALSE (trainer.getModel ().getTurnedReference ().isApprox (first_turned));
   // The model embeds a turned cloud as it is, and saves and loads with its reference.
   Eigen::MatrixXf embedding;
   const Eigen::MatrixXf cloud = figure_.computePoints (FigurePose::randomPose (9));

@@ -14,6 +14,15 @@
 namespace pcl {
 namespace symmatch {
 
+/** \brief A maximum descriptor distance (setMaxDescriptorDistance) for "no match" answers:
+ * a point whose nearest descriptor is farther has, most likely, no true match in the other
+ * cloud (a part a partial scan lacks). Chosen for the installed default model on partial
+ * pairs of its training shapes, where it balanced the precision and the recall of the
+ * matches kept (doc/evaluation.md, "No-match answers"); a model trained otherwise may want
+ * another.
+ */
+constexpr float default_no_match_distance = 0.5f;
+
 /** \brief Correspondences between two clouds from the learned embedding: each source point
  * is matched to its nearest target point in descriptor space (PCL's KdTree, through
  * pcl::registration::CorrespondenceEstimation), optionally only mutual matches and only

@@ -10,13 +10,11 @@
 namespace pcl {
 namespace symmatch {
 
-/** \brief Points of a cloud whose embeddings choose its frame (EmbeddingModel::embed). */
-constexpr int frame_choice_points = 128;
-/** \brief When the second best frame scores within this factor of the best, the two are
- * scored again on frame_choice_recount points (EmbeddingModel::embed).
+/** \brief Points of a cloud whose embeddings choose its frame (EmbeddingModel::embed): on cut
+ * bodies and another person's, 1024 chose the right turn more often than 128 or 256 did
+ * (doc/experiments.md, 2026-12-21).
  */
-constexpr float frame_choice_margin = 1.5f;
-constexpr int frame_choice_recount = 512;
+constexpr int frame_choice_points = 1024;
 
 /** \brief How a model that normalises into the principal frame turns a cloud.
  * \ingroup symmatch
@@ -94,10 +92,29 @@ public:
     reference_ = reference;
   }
 
-  /** \brief How far embeddings (m x k) lie from the reference: the mean over their rows of
-   * the squared distance to the nearest reference row. A frame the network knows from
-   * training gives embeddings where training shapes have theirs; a turned or upside-down one
-   * does not.
+  /** \brief The embeddings of the reference's points in each of the principal frame's other
+   * turns, (principalFrameTurns ().size () - 1) r x k: what the network makes of training
+   * shapes in frames it was not trained in. Empty for the other normalisations, and for a
+   * model saved without them (format version 2), whose frames are then chosen by the
+   * distance to the reference alone.
+   */
+  const Eigen::MatrixXf&
+  getTurnedReference () const
+  {
+    return turned_reference_;
+  }
+  void
+  setTurnedReference (const Eigen::MatrixXf& turned_reference)
+  {
+    turned_reference_ = turned_reference;
+  }
+
+  /** \brief How unlike a training frame's embeddings (m x k) are, lower being more alike.
+   * With a turned reference, the fraction of rows whose nearest row among the reference and
+   * the turned reference is a turned one: each point votes on whether it is seen in a frame
+   * the network knows, and a cloud unlike any training shape (another person, a part of a
+   * body) still has its points nearer to one side than to the other. Without, the mean of
+   * the squared distances to the nearest reference row.
    */
   float
   frameScore (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const;
@@ -105,13 +122,10 @@ public:
   /** \brief Normalises one cloud (n x 3, any position, scale and, for PRINCIPAL_FRAME, any
    * rotation) and embeds it: n x k rows of unit length. For PRINCIPAL_FRAME the candidates of
    * the normalisation are each tried on frame_choice_points of the points (drawn by a fixed
-   * seed, so a cloud always gets the same frame) and the one of least frameScore is kept;
-   * when the runner-up is within frame_choice_margin of it, the two are scored again on
-   * frame_choice_recount points, so that a close call costs more points but only then.
-   * With FrameChoice::INPUT_AXES the cloud keeps its own axes instead (the other
-   * normalisations always do). Writes the transform used to transform when given. Returns
-   * false (PCL_ERROR) on an empty, degenerate or non-finite cloud, or a PRINCIPAL_FRAME model
-   * without a reference.
+   * seed, so a cloud always gets the same frame, all candidates in one batch) and the one
+   * of least frameScore is kept, the first of equal ones. With FrameChoice::INPUT_AXES the cloud keeps its own axes
+   * instead (the other normalisations always do). Writes the transform used to transform when given. Returns false
+   * (PCL_ERROR) on an empty, degenerate or non-finite cloud, or a PRINCIPAL_FRAME model without a reference.
    */
   bool
   embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding, int threads = 1,
@@ -120,7 +134,7 @@ public:
 private:
   PointNet<float> network_;
   InputNormalization normalization_;
-  Eigen::MatrixXf reference_;
+  Eigen::MatrixXf reference_, turned_reference_;
 };
 
 }  // namespace symmatch

@@ -108,9 +108,11 @@ public:
     return iteration_;
   }
 
+  /** \brief The model as trained so far, its reference embeddings those of its network. */
   const EmbeddingModel&
   getModel () const
   {
+    refreshReference ();
     return model_;
   }
 
@@ -176,16 +178,21 @@ private:
   bool
   needsSymmetry () const;
 
-  /** \brief For a model that normalises into the principal frame: its reference embeddings
-   * from the current network, of reference_points points (by a fixed draw, not the run's
-   * streams) of each of up to reference_shapes training shapes spread over the list, each
-   * embedded as a cloud of its own in its orientation's frame (orientedInput).
+  /** \brief For a model that normalises into the principal frame, when the network has
+   * changed since: its reference and turned reference embeddings (EmbeddingModel) from the
+   * current network, of reference_points points (by a fixed draw, not the run's streams) of
+   * each of up to reference_shapes training shapes spread over the list, each embedded as a
+   * cloud of its own in every turn of its principal frame, the turn of its orientation
+   * (orientedCandidate) the reference. Computed when the model is read rather than after
+   * every step: 64 clouds of 512 points cost more than a step's forward pass.
    */
   void
-  updateReference ();
+  refreshReference () const;
 
   TrainerOptions options_;
-  EmbeddingModel model_;
+  // The reference embeddings are a cache of the network's (refreshReference).
+  mutable EmbeddingModel model_;
+  mutable bool reference_current_ = false;
   TrainingStep<float> step_;
   Adam<float> adam_;
   std::unique_ptr<Random> random_;  // draws the pairs, their points and their augmentation

@@ -20,6 +20,12 @@ bool
 orientedInput (const Eigen::MatrixXf& points, const InputNormalization& normalization,
                const Eigen::Matrix3d& orientation, Eigen::MatrixXf& out);
 
+/** \brief Of candidates (not empty), the position of the one orientedInput takes: the one
+ * whose rotation is nearest to orientation, the first of equal ones.
+ */
+std::size_t
+orientedCandidate (const std::vector<InputTransform>& candidates, const Eigen::Matrix3d& orientation);
+
 /** \brief One training pair from two shapes of one dataset: points points subsampled from each
  * (independently, with augmentation.subsampling), augmented, and normalised with normalization
  * (each cloud on its own, as the model's input, by orientedInput with its shape's orientation), with the ground truth
