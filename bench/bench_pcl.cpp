@@ -68,10 +68,10 @@ defaultArchitecture ()
   return model;
 }
 
-/** \brief The default architecture normalising into the principal frame, with a reference of
- * the trained models' size (4096 rows) made of its own embeddings of the cloud in one of its
- * frames, so that, as with a trained model, one turn stands out (the close call's second
- * scoring is not paid).
+/** \brief The default architecture normalising into the principal frame, with a reference and
+ * a turned reference of the trained models' sizes (4096 rows, 7 x 4096) made of its own
+ * embeddings of the cloud in one of its frames and in the others, so that, as with a trained
+ * model, one turn stands out.
  */
 EmbeddingModel::ConstPtr
 principalFrameArchitecture (const pcl::PointCloud<pcl::PointXYZ>& cloud)
@@ -83,11 +83,21 @@ principalFrameArchitecture (const pcl::PointCloud<pcl::PointXYZ>& cloud)
   model->setNormalization (normalization);
   const Eigen::MatrixXf points = cloud.getMatrixXfMap (3, 4, 0).transpose ();
   std::vector<InputTransform> candidates;
-  Eigen::MatrixXf reference;
-  if (!normalization.candidates (points, candidates) ||
-      !model->getNetwork ().embed (candidates[3].apply (points.topRows (4096)), reference, kThreads))
+  if (!normalization.candidates (points, candidates))
     return nullptr;
+  Eigen::MatrixXf reference, turned (7 * 4096, model->getEmbeddingSize ()), embedding;
+  for (std::size_t c = 0, row = 0; c < candidates.size (); ++c) {
+    if (!model->getNetwork ().embed (candidates[c].apply (points.topRows (4096)), embedding, kThreads))
+      return nullptr;
+    if (c == 3)
+      reference = embedding;
+    else {
+      turned.middleRows (Eigen::Index (row), 4096) = embedding;
+      row += 4096;
+    }
+  }
   model->setReference (reference);
+  model->setTurnedReference (turned);
   return model;
 }
 

@@ -10,11 +10,12 @@
 namespace pcl {
 namespace symmatch {
 
-/** \brief Points of a cloud whose embeddings choose its frame (EmbeddingModel::embed): on cut
- * bodies and another person's, 1024 chose the right turn more often than 128 or 256 did
- * (doc/experiments.md, 2026-12-21).
+/** \brief Points of a cloud whose embeddings choose its frame (EmbeddingModel::embed): 1024
+ * chose the right turn of cut bodies a few times more often (17 of 20 cut FAUST-R shapes for
+ * the default model, against 14) but cost five times the cloud's own embedding; 256 cost about
+ * as much as it (doc/experiments.md, 2026-12-21).
  */
-constexpr int frame_choice_points = 1024;
+constexpr int frame_choice_points = 256;
 
 /** \brief How a model that normalises into the principal frame turns a cloud.
  * \ingroup symmatch
