@@ -10,12 +10,12 @@
 namespace pcl {
 namespace symmatch {
 
-/** \brief Points of a cloud whose embeddings choose its frame (EmbeddingModel::embed): 1024
- * chose the right turn of cut bodies a few times more often (17 of 20 cut FAUST-R shapes for
- * the default model, against 14) but cost five times the cloud's own embedding; 256 cost about
- * as much as it (doc/experiments.md, 2026-12-21).
+/** \brief Points of a cloud whose embeddings choose its frame (EmbeddingModel::embed): with 256
+ * the vote chose wrong turns for other people's bodies (SCAPE-A 430.9 against 261.0 with 1024)
+ * and unevenly sampled ones (75.7 against 32.8), at about a quarter of the cost
+ * (doc/experiments.md, 2026-12-21).
  */
-constexpr int frame_choice_points = 256;
+constexpr int frame_choice_points = 1024;
 
 /** \brief How a model that normalises into the principal frame turns a cloud.
  * \ingroup symmatch
