@@ -41,6 +41,8 @@ printUsage (const char* program)
               "  -aligned             the shapes stand as the model's training shapes did: the learned\n"
               "                       method keeps their axes (a -frame principal model otherwise\n"
               "                       finds each shape's frame itself)\n"
+              "  -vote                the learned method chooses each shape's turn by the vote of 1024\n"
+              "                       of its points (a model file of version 3; doc/training.md)\n"
               "  -normal_radius F     normal estimation radius for fpfh and shot, as a fraction of\n"
               "                       sqrt (surface area) (default 0.03)\n"
               "  -fpfh_radius F       FPFH radius, same unit (default 0.2)\n"
@@ -194,7 +196,7 @@ main (int argc, char** argv)
       "-resample",      "-density",     "-motion_seed", "-split",         "-pairs",      "-cache",
       "-csv",           "-curve",       "-svg",         "-threads",       "-partial",    "-max_distance"};
   const int status = program::parseArguments (argc, argv, program::withZoomOutOptions (options),
-                                              {"-zoomout", "-aligned", "-partial_targets", "-no_match"}, 0,
+                                              {"-zoomout", "-aligned", "-vote", "-partial_targets", "-no_match"}, 0,
                                               "no file arguments", printUsage, files);
   if (status >= 0)
     return status;
@@ -224,7 +226,8 @@ main (int argc, char** argv)
       !readPerturbation (argc, argv, evaluation))
     return 1;
   descriptor_options.threads = evaluation.threads = threads;
-  descriptor_options.frame_choice = program::readFrameChoice (argc, argv);
+  if (!program::readFrameChoice (argc, argv, descriptor_options.frame_choice))
+    return 1;
   if (!program::readZoomOut (argc, argv, threads, evaluation.zoomout, evaluation.zoomout_options))
     return 1;
   evaluation.zoomout_options.threads = 1;  // the pairs run in parallel instead

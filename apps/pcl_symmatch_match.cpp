@@ -38,10 +38,11 @@ printUsage (const char* program)
               "                     their own axes (a model trained with -frame principal otherwise\n"
               "                     finds each shape's frame itself)\n"
               "%s"
+              "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
               program, program::defaultModelText (getDefaultModelPath ()).c_str (), program::max_distance_usage,
-              program::zoomout_usage);
+              program::frame_choice_usage, program::zoomout_usage);
 }
 
 }  // namespace
@@ -52,7 +53,8 @@ main (int argc, char** argv)
   std::vector<std::string> files;
   const int status = program::parseArguments (
       argc, argv, program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-max_distance", "-threads"}),
-      {"-reciprocal", "-aligned", "-zoomout", "-no_match"}, 2, "a source and a target shape", printUsage, files);
+      {"-reciprocal", "-aligned", "-vote", "-zoomout", "-no_match"}, 2, "a source and a target shape", printUsage,
+      files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path;
@@ -61,7 +63,8 @@ main (int argc, char** argv)
   parse_argument (argc, argv, "-map", map_path);
   parse_argument (argc, argv, "-colored", colored_path);
   parse_argument (argc, argv, "-truth", truth_path);
-  if (!program::readMaxDistance (argc, argv, max_distance))
+  FrameChoice frame_choice;
+  if (!program::readMaxDistance (argc, argv, max_distance) || !program::readFrameChoice (argc, argv, frame_choice))
     return 1;
   int threads;
   bool zoomout;
@@ -89,7 +92,7 @@ main (int argc, char** argv)
   matcher.setModel (model);
   matcher.setNumberOfThreads (unsigned (threads));
   matcher.setReciprocal (find_switch (argc, argv, "-reciprocal"));
-  matcher.setFrameChoice (program::readFrameChoice (argc, argv));
+  matcher.setFrameChoice (frame_choice);
   if (max_distance >= 0)
     matcher.setMaxDescriptorDistance (max_distance);
   matcher.setInputSource (source);

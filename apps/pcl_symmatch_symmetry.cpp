@@ -36,10 +36,11 @@ printUsage (const char* program)
               "  -aligned           the shape already stands as the model's training shapes did: keep\n"
               "                     its own axes\n"
               "%s"
+              "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
               program, program::defaultModelText (getDefaultSymmetryModelPath ()).c_str (), program::max_distance_usage,
-              program::zoomout_usage);
+              program::frame_choice_usage, program::zoomout_usage);
 }
 
 }  // namespace
@@ -51,7 +52,7 @@ main (int argc, char** argv)
   const int status = program::parseArguments (
       argc, argv,
       program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-axis", "-max_distance", "-threads"}),
-      {"-aligned", "-zoomout", "-no_match"}, 1, "one shape", printUsage, files);
+      {"-aligned", "-vote", "-zoomout", "-no_match"}, 1, "one shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultSymmetryModelPath (), map_path, colored_path, truth_path, axis_name = "x";
@@ -66,7 +67,8 @@ main (int argc, char** argv)
     return 1;
   }
   float max_distance = -1;
-  if (!program::readMaxDistance (argc, argv, max_distance))
+  FrameChoice frame_choice;
+  if (!program::readMaxDistance (argc, argv, max_distance) || !program::readFrameChoice (argc, argv, frame_choice))
     return 1;
   int threads;
   bool zoomout;
@@ -92,7 +94,7 @@ main (int argc, char** argv)
   symmetry.setModel (model);
   symmetry.setAxis (int (axes.find (axis_name[0])));
   symmetry.setNumberOfThreads (unsigned (threads));
-  symmetry.setFrameChoice (program::readFrameChoice (argc, argv));
+  symmetry.setFrameChoice (frame_choice);
   if (max_distance >= 0)
     symmetry.setMaxDescriptorDistance (max_distance);
   symmetry.setInputCloud (cloud);

@@ -25,7 +25,7 @@ set(SYMMATCH_MATCHING_SOURCES matching/nearest_rows.cpp matching/zoomout.cpp)
 set(SYMMATCH_DATA_SOURCES data/dataset.cpp data/partial_shape.cpp data/surface_sampling.cpp data/synthetic_figure.cpp)
 set(SYMMATCH_VISUALIZATION_SOURCES visualization/svg_plot.cpp visualization/correspondence_colors.cpp)
 set(SYMMATCH_EVALUATION_SOURCES evaluation/geodesic_error.cpp evaluation/map_error.cpp evaluation/descriptor_methods.cpp
-  evaluation/evaluation.cpp evaluation/rigid_alignment.cpp)
+  evaluation/evaluation.cpp evaluation/evaluation_input.cpp evaluation/rigid_alignment.cpp)
 set(SYMMATCH_TRAINING_SOURCES training/augmentation.cpp training/training_shape.cpp
   training/training_pair_sampler.cpp training/training_step.cpp training/validation.cpp training/trainer.cpp
   training/checkpoint.cpp training/training_run.cpp)

@@ -74,11 +74,23 @@ const char* const max_distance_usage =
     "  -max_distance F    a point whose nearest descriptor is farther than F answers \"no match\" (-1)\n"
     "  -no_match          -max_distance of the default model's measured threshold\n";
 
-FrameChoice
-readFrameChoice (int argc, char** argv)
+bool
+readFrameChoice (int argc, char** argv, FrameChoice& choice)
 {
-  return pcl::console::find_switch (argc, argv, "-aligned") ? FrameChoice::INPUT_AXES : FrameChoice::CHOOSE;
+  const bool aligned = pcl::console::find_switch (argc, argv, "-aligned"),
+             vote = pcl::console::find_switch (argc, argv, "-vote");
+  if (aligned && vote) {
+    pcl::console::print_error ("-aligned keeps the inputs' axes and -vote chooses among turns: give one of them\n");
+    return false;
+  }
+  choice = aligned ? FrameChoice::INPUT_AXES : vote ? FrameChoice::VOTE : FrameChoice::CHOOSE;
+  return true;
 }
+
+const char* const frame_choice_usage =
+    "  -vote              choose each shape's turn by the vote of 1024 of its points (a model file\n"
+    "                     of version 3): right more often on partial shapes, at about ten times\n"
+    "                     the descriptor's cost\n";
 
 double
 physicalMemoryGb ()

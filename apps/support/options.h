@@ -70,10 +70,14 @@ bool
 readThreads (int argc, char** argv, int& threads);
 
 /** \brief -aligned: FrameChoice::INPUT_AXES (the shapes stand as the model's training shapes
- * did), else FrameChoice::CHOOSE.
+ * did); -vote: FrameChoice::VOTE; else FrameChoice::CHOOSE. False with a one-line error for
+ * both at once.
  */
-FrameChoice
-readFrameChoice (int argc, char** argv);
+bool
+readFrameChoice (int argc, char** argv, FrameChoice& choice);
+
+/** \brief The usage lines of -aligned and -vote. */
+extern const char* const frame_choice_usage;
 
 /** \brief Reads -max_distance F, or -no_match for default_no_match_distance, into distance
  * (left as it is when neither is given: every point matched); false with a one-line error for

@@ -5,33 +5,46 @@
 #include <pcl/console/print.h>
 
 #include <algorithm>
-#include <limits>
+#include <numeric>
 #include <vector>
 
 namespace pcl {
 namespace symmatch {
 
+namespace {
+
+/** \brief Per row of embeddings (unit length), the largest product with a row of reference:
+ * |e - r|^2 = 2 - 2 e.r, least where the product is greatest. The reference is taken in
+ * blocks, so that the products stay in cache.
+ */
+Eigen::VectorXf
+nearestProducts (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, const Eigen::MatrixXf& reference)
+{
+  constexpr Eigen::Index block = 512;
+  Eigen::VectorXf best = Eigen::VectorXf::Constant (embeddings.rows (), -2.0f);
+  Eigen::MatrixXf products;
+  for (Eigen::Index begin = 0; begin < reference.rows (); begin += block) {
+    const Eigen::Index size = std::min (block, reference.rows () - begin);
+    products.resize (embeddings.rows (), size);
+    multiply (embeddings, reference.middleRows (begin, size).transpose (), products);
+    best = best.cwiseMax (products.rowwise ().maxCoeff ());
+  }
+  return best;
+}
+
+}  // namespace
+
 float
 EmbeddingModel::frameScore (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const
 {
-  // Rows of unit length: |e - r|^2 = 2 - 2 e.r, least where the product is greatest. Each
-  // reference is taken in blocks, so that the products stay in cache.
-  const auto nearest = [&] (const Eigen::MatrixXf& reference) {
-    constexpr Eigen::Index block = 512;
-    Eigen::VectorXf best = Eigen::VectorXf::Constant (embeddings.rows (), -2.0f);
-    Eigen::MatrixXf products;
-    for (Eigen::Index begin = 0; begin < reference.rows (); begin += block) {
-      const Eigen::Index size = std::min (block, reference.rows () - begin);
-      products.resize (embeddings.rows (), size);
-      multiply (embeddings, reference.middleRows (begin, size).transpose (), products);
-      best = best.cwiseMax (products.rowwise ().maxCoeff ());
-    }
-    return best;
-  };
-  const Eigen::VectorXf right = nearest (reference_);
-  if (turned_reference_.rows () == 0)
-    return (2.0f - 2.0f * right.array ()).mean ();
-  const Eigen::VectorXf turned = nearest (turned_reference_);
+  return (2.0f - 2.0f * nearestProducts (embeddings, reference_).array ()).mean ();
+}
+
+float
+EmbeddingModel::frameVote (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const
+{
+  const Eigen::VectorXf right = nearestProducts (embeddings, reference_);
+  const Eigen::VectorXf turned = nearestProducts (embeddings, turned_reference_);
   return float ((turned.array () > right.array ()).count ()) / float (std::max<Eigen::Index> (1, embeddings.rows ()));
 }
 
@@ -47,34 +60,54 @@ EmbeddingModel::embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding
     candidates.front ().rotation.setIdentity ();
   else if (candidates.size () > 1) {
     const int k = getEmbeddingSize ();
-    if (reference_.rows () == 0 || reference_.cols () != k ||
-        (turned_reference_.rows () > 0 && turned_reference_.cols () != k)) {
+    const bool vote = choice == FrameChoice::VOTE;
+    if (reference_.rows () == 0 || reference_.cols () != k) {
       PCL_ERROR ("[pcl::symmatch::EmbeddingModel::embed] the model chooses frames but has no reference embeddings\n");
       return false;
     }
-    // All candidates in one batch, on points drawn by a fixed seed; its products are larger
-    // than one small cloud's.
-    const int n = int (points.rows ());
-    Random random (0);
-    const std::vector<int> picked = random.sampleWithoutReplacement (n, std::min (n, frame_choice_points));
-    const Eigen::Index size = Eigen::Index (picked.size ());
-    Eigen::MatrixXf sample (size, 3), batch (size * Eigen::Index (candidates.size ()), 3), batch_embedding;
-    for (Eigen::Index i = 0; i < size; ++i)
-      sample.row (i) = points.row (picked[std::size_t (i)]);
-    std::vector<int> offsets (1, 0);
-    for (std::size_t c = 0; c < candidates.size (); ++c) {
-      batch.middleRows (Eigen::Index (c) * size, size) = candidates[c].apply (sample);
-      offsets.push_back (int (Eigen::Index (c + 1) * size));
-    }
-    if (!network_.embed (batch, offsets, batch_embedding, threads))
+    if (vote && (turned_reference_.rows () == 0 || turned_reference_.cols () != k)) {
+      PCL_ERROR ("[pcl::symmatch::EmbeddingModel::embed] the model has no turned reference to vote with (a model file "
+                 "of version 2: pcl_symmatch_train -reference_only remakes it)\n");
       return false;
-    float best = std::numeric_limits<float>::infinity ();
-    for (std::size_t c = 0; c < candidates.size (); ++c) {
-      const float score = frameScore (batch_embedding.middleRows (Eigen::Index (c) * size, size));
-      if (score < best) {
-        best = score;
-        chosen = c;
+    }
+    // Scores of the candidates on m points drawn by a fixed seed, all turns in one batch (its
+    // products are larger than one small cloud's); false if they cannot be embedded.
+    const auto score = [&] (const std::vector<std::size_t>& which, int m, std::uint64_t seed, std::vector<float>& out) {
+      const int n = int (points.rows ());
+      Random random (seed);
+      const std::vector<int> picked = random.sampleWithoutReplacement (n, std::min (n, m));
+      const Eigen::Index size = Eigen::Index (picked.size ());
+      Eigen::MatrixXf sample (size, 3), batch (size * Eigen::Index (which.size ()), 3), batch_embedding;
+      for (Eigen::Index i = 0; i < size; ++i)
+        sample.row (i) = points.row (picked[std::size_t (i)]);
+      std::vector<int> offsets (1, 0);
+      for (std::size_t c = 0; c < which.size (); ++c) {
+        batch.middleRows (Eigen::Index (c) * size, size) = candidates[which[c]].apply (sample);
+        offsets.push_back (int (Eigen::Index (c + 1) * size));
       }
+      if (!network_.embed (batch, offsets, batch_embedding, threads))
+        return false;
+      out.clear ();
+      for (std::size_t c = 0; c < which.size (); ++c) {
+        const auto rows = batch_embedding.middleRows (Eigen::Index (c) * size, size);
+        out.push_back (vote ? frameVote (rows) : frameScore (rows));
+      }
+      return true;
+    };
+    std::vector<std::size_t> order (candidates.size ());
+    std::iota (order.begin (), order.end (), 0);
+    std::vector<float> scores;
+    if (!score (order, vote ? frame_vote_points : frame_choice_points, 0, scores))
+      return false;
+    // Stable: of equal votes, the first turn.
+    std::stable_sort (order.begin (), order.end (),
+                      [&] (std::size_t a, std::size_t b) { return scores[a] < scores[b]; });
+    chosen = order[0];
+    if (!vote && scores[order[1]] < frame_choice_margin * scores[order[0]]) {
+      const std::vector<std::size_t> close = {order[0], order[1]};
+      if (!score (close, frame_choice_recount, 1, scores))
+        return false;
+      chosen = scores[1] < scores[0] ? order[1] : order[0];
     }
   }
   if (!network_.embed (candidates[chosen].apply (points), embedding, threads))

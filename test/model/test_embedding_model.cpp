@@ -205,16 +205,20 @@ TEST (EmbeddingModel, ChoosesTheFrameItsReferenceWasMadeIn)
   normalization.mode = InputNormalization::Mode::PRINCIPAL_FRAME;
   std::vector<InputTransform> candidates;
   ASSERT_TRUE (normalization.candidates (points, candidates));
-  // By the distance to the reference alone (a model of format version 2), and by the vote
-  // of the points between the reference and the turned one.
-  for (bool turned : {false, true})
+  // By the distance to the reference, and by the vote of the points between the reference
+  // and the turned one.
+  for (FrameChoice choice : {FrameChoice::CHOOSE, FrameChoice::VOTE})
     for (std::size_t turn : {0u, 3u, 6u}) {
-      const EmbeddingModel model = principalModel (points, turn, turned);
+      const EmbeddingModel model = principalModel (points, turn, true);
       Eigen::MatrixXf embedding;
       InputTransform used;
-      ASSERT_TRUE (model.embed (points, embedding, 1, &used));
-      EXPECT_EQ (used.rotation, candidates[turn].rotation) << "turn " << turn << (turned ? ", voting" : "");
+      ASSERT_TRUE (model.embed (points, embedding, 1, &used, choice));
+      EXPECT_EQ (used.rotation, candidates[turn].rotation)
+          << "turn " << turn << (choice == FrameChoice::VOTE ? ", voting" : "");
     }
+  // A model without a turned reference (format version 2) cannot vote.
+  Eigen::MatrixXf embedding;
+  EXPECT_FALSE (principalModel (points, 0).embed (points, embedding, 1, nullptr, FrameChoice::VOTE));
 }
 
 TEST (EmbeddingModel, FrameScoreIsTheShareOfPointsNearerATurnedReference)
@@ -224,16 +228,14 @@ TEST (EmbeddingModel, FrameScoreIsTheShareOfPointsNearerATurnedReference)
   const Eigen::MatrixXf& right = model.getReference ();
   const Eigen::MatrixXf& turned = model.getTurnedReference ();
   ASSERT_EQ (turned.rows (), 7 * right.rows ());
-  EXPECT_EQ (model.frameScore (right), 0.0f);
-  EXPECT_EQ (model.frameScore (turned), 1.0f);
+  EXPECT_EQ (model.frameVote (right), 0.0f);
+  EXPECT_EQ (model.frameVote (turned), 1.0f);
   Eigen::MatrixXf mixed (4, right.cols ());
   mixed << right.row (0), right.row (1), right.row (2), turned.row (5);
-  EXPECT_EQ (model.frameScore (mixed), 0.25f);
-  // Without a turned reference: the mean squared distance to the nearest reference row.
-  EmbeddingModel plain = model;
-  plain.setTurnedReference (Eigen::MatrixXf ());
-  EXPECT_NEAR (plain.frameScore (right), 0.0f, 1e-5f);
-  EXPECT_GT (plain.frameScore (turned), 0.0f);
+  EXPECT_EQ (model.frameVote (mixed), 0.25f);
+  // The score: the mean squared distance to the nearest reference row.
+  EXPECT_NEAR (model.frameScore (right), 0.0f, 1e-5f);
+  EXPECT_GT (model.frameScore (turned), 0.0f);
 }
 
 TEST (EmbeddingModel, InputAxesKeepTheCloudsOwnFrame)

@@ -387,7 +387,7 @@ TEST_F (TrainerTest, APrincipalFrameRunKeepsTheReferenceOfItsCurrentNetwork)
   // The same points in the other 7 turns: what the choice of a frame weighs it against.
   const Eigen::MatrixXf first_turned = trainer.getModel ().getTurnedReference ();
   ASSERT_EQ (first_turned.rows (), 7 * 4 * 400);
-  EXPECT_EQ (trainer.getModel ().frameScore (first), 0.0f);
+  EXPECT_EQ (trainer.getModel ().frameVote (first), 0.0f);
   LossValues values;
   ASSERT_TRUE (trainer.step (values, error)) << error;
   EXPECT_FALSE (trainer.getModel ().getReference ().isApprox (first));

@@ -10,12 +10,18 @@
 namespace pcl {
 namespace symmatch {
 
-/** \brief Points of a cloud whose embeddings choose its frame (EmbeddingModel::embed): with 256
- * the vote chose wrong turns for other people's bodies (SCAPE-A 430.9 against 261.0 with 1024)
- * and unevenly sampled ones (75.7 against 32.8), at about a quarter of the cost
- * (doc/experiments.md, 2026-12-21).
+/** \brief Points of a cloud whose embeddings choose its frame (EmbeddingModel::embed). */
+constexpr int frame_choice_points = 128;
+/** \brief When the second best frame scores within this factor of the best, the two are
+ * scored again on frame_choice_recount points (EmbeddingModel::embed).
  */
-constexpr int frame_choice_points = 1024;
+constexpr float frame_choice_margin = 1.5f;
+constexpr int frame_choice_recount = 512;
+/** \brief Points of a cloud that vote on its frame (FrameChoice::VOTE): with 256 the vote
+ * chose wrong turns for other people's bodies (SCAPE-A 430.9 against 261.0 with 1024) and
+ * for unevenly sampled ones (75.7 against 32.8) (doc/experiments.md, 2026-12-21).
+ */
+constexpr int frame_vote_points = 1024;
 
 /** \brief How a model that normalises into the principal frame turns a cloud.
  * \ingroup symmatch
@@ -25,6 +31,12 @@ enum class FrameChoice
   /** of the principal frame's turns, the one whose embeddings lie nearest to the reference:
    * a cloud in any rotation */
   CHOOSE,
+  /** of the principal frame's turns, the one whose points vote most for a frame the network
+   * knows (EmbeddingModel::frameVote; a model with a turned reference, format version 3):
+   * right more often than CHOOSE on partial bodies (FAUST-R cut by a plane 218.4 against
+   * 274.1 for the default model, holed 87.7 against 136.6; doc/benchmarks.md), at about ten
+   * times the cost of the cloud's own embedding */
+  VOTE,
   /** the cloud's own axes, centred and scaled as in the principal frame: for clouds already
    * standing as the model's first training shape stood (for the FAUST models: y up, x
    * left/right, facing +z), when the principal axes are not to be trusted (a flat or
@@ -96,8 +108,7 @@ public:
   /** \brief The embeddings of the reference's points in each of the principal frame's other
    * turns, (principalFrameTurns ().size () - 1) r x k: what the network makes of training
    * shapes in frames it was not trained in. Empty for the other normalisations, and for a
-   * model saved without them (format version 2), whose frames are then chosen by the
-   * distance to the reference alone.
+   * model saved without them (format version 2), which cannot take FrameChoice::VOTE.
    */
   const Eigen::MatrixXf&
   getTurnedReference () const
@@ -110,23 +121,34 @@ public:
     turned_reference_ = turned_reference;
   }
 
-  /** \brief How unlike a training frame's embeddings (m x k) are, lower being more alike.
-   * With a turned reference, the fraction of rows whose nearest row among the reference and
-   * the turned reference is a turned one: each point votes on whether it is seen in a frame
-   * the network knows, and a cloud unlike any training shape (another person, a part of a
-   * body) still has its points nearer to one side than to the other. Without, the mean of
-   * the squared distances to the nearest reference row.
+  /** \brief How far embeddings (m x k) lie from the reference: the mean over their rows of
+   * the squared distance to the nearest reference row. A frame the network knows from
+   * training gives embeddings where training shapes have theirs; a turned or upside-down one
+   * does not.
    */
   float
   frameScore (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const;
+
+  /** \brief The vote of embeddings (m x k) against a frame: the fraction of rows whose
+   * nearest row among the reference and the turned reference is a turned one, lower being
+   * more like a training frame. A cloud unlike any training shape (another person, a part of
+   * a body) is far from the reference in every turn, but its points are still nearer to one
+   * side than to the other. Needs a turned reference.
+   */
+  float
+  frameVote (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const;
 
   /** \brief Normalises one cloud (n x 3, any position, scale and, for PRINCIPAL_FRAME, any
    * rotation) and embeds it: n x k rows of unit length. For PRINCIPAL_FRAME the candidates of
    * the normalisation are each tried on frame_choice_points of the points (drawn by a fixed
    * seed, so a cloud always gets the same frame, all candidates in one batch) and the one
-   * of least frameScore is kept, the first of equal ones. With FrameChoice::INPUT_AXES the cloud keeps its own axes
+   * of least frameScore is kept; when the runner-up is within frame_choice_margin of it, the
+   * two are scored again on frame_choice_recount points, so that a close call costs more
+   * points but only then. With FrameChoice::VOTE they are tried on frame_vote_points and the
+   * one of least frameVote is kept, the first of equal ones. With FrameChoice::INPUT_AXES the cloud keeps its own axes
    * instead (the other normalisations always do). Writes the transform used to transform when given. Returns false
-   * (PCL_ERROR) on an empty, degenerate or non-finite cloud, or a PRINCIPAL_FRAME model without a reference.
+   * (PCL_ERROR) on an empty, degenerate or non-finite cloud, or a PRINCIPAL_FRAME model without a reference
+   * (for VOTE, without a turned reference).
    */
   bool
   embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding, int threads = 1,
