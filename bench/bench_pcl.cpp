@@ -50,10 +50,12 @@ normals (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud)
 }
 
 pcl::PointCloud<pcl::SymmatchSignature20>::Ptr
-embed (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, const EmbeddingModel::ConstPtr& model)
+embed (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, const EmbeddingModel::ConstPtr& model,
+       FrameChoice choice = FrameChoice::CHOOSE)
 {
   EmbeddingEstimation<pcl::PointXYZ, pcl::SymmatchSignature20> estimation (kThreads);
   estimation.setModel (model);
+  estimation.setFrameChoice (choice);
   estimation.setInputCloud (cloud);
   const auto out = std::make_shared<pcl::PointCloud<pcl::SymmatchSignature20>> ();
   estimation.compute (*out);
@@ -120,6 +122,16 @@ BM_EmbeddingFeaturePrincipalFrame (benchmark::State& state)
     benchmark::DoNotOptimize (embed (cloud, model)->data ());
 }
 
+/** \brief BM_EmbeddingFeaturePrincipalFrame with the turn chosen by the vote (-vote). */
+void
+BM_EmbeddingFeaturePrincipalFrameVote (benchmark::State& state)
+{
+  const auto cloud = figureCloud (1);
+  const EmbeddingModel::ConstPtr model = principalFrameArchitecture (*cloud);
+  for (auto _ : state)
+    benchmark::DoNotOptimize (embed (cloud, model, FrameChoice::VOTE)->data ());
+}
+
 void
 BM_Normals (benchmark::State& state)
 {
@@ -177,6 +189,7 @@ BM_DescriptorCorrespondences (benchmark::State& state)
 
 BENCHMARK (BM_EmbeddingFeature)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_EmbeddingFeaturePrincipalFrame)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_EmbeddingFeaturePrincipalFrameVote)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_Normals)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_NormalsAndFPFH)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_NormalsAndSHOT)->Unit (benchmark::kMillisecond)->UseRealTime ();
