@@ -75,6 +75,11 @@ printUsage (const char* program)
               "                        truth carried over by the symmetry (needs it; default 0: off)\n"
               "  -partial F            probability that a pair's first cloud is a partial shape (cut by\n"
               "                        one or two planes, or holed by balls; default 0: off)\n"
+              "  -turn F               weight of the turn loss (default 0: off; with -frame principal): each\n"
+              "                        pair's first cloud is also seen in another turn of its frame, which\n"
+              "                        must score -turn_margin worse than in its own, so that the model\n"
+              "                        learns to choose turns (doc/training.md, \"Frames\")\n"
+              "  -turn_margin F        the margin of the turn loss (default 0.2)\n"
               "  -validation_shapes N  the last N training shapes are held out for validation (default 8)\n"
               "  -validation_pairs N   validation pairs (default 20)\n"
               "  -validation_rows N    ground-truth rows measured per pair (default 1000)\n"
@@ -143,6 +148,8 @@ readSettings (int argc, char** argv, Settings& settings)
                                 "-frame",
                                 "-mirror",
                                 "-partial",
+                                "-turn",
+                                "-turn_margin",
                                 "-uneven",
                                 "-validation_shapes",
                                 "-validation_pairs",
@@ -208,7 +215,9 @@ readSettings (int argc, char** argv, Settings& settings)
       !program::readOption (argc, argv, "-rotation", 0.0, options.augmentation.rotation) ||
       !program::readOption (argc, argv, "-mirror", 0.0, options.augmentation.mirror) ||
       !program::readOption (argc, argv, "-partial", 0.0, 1.0, options.augmentation.partial) ||
-      !program::readOption (argc, argv, "-uneven", 0.0, options.augmentation.uneven))
+      !program::readOption (argc, argv, "-uneven", 0.0, options.augmentation.uneven) ||
+      !program::readOption (argc, argv, "-turn", 0.0, options.loss.turn_weight) ||
+      !program::readOption (argc, argv, "-turn_margin", 0.0, options.loss.turn_margin))
     return 1;
   int iterations = 10000, comm_rows = 256, validate_every = 250, checkpoint_every = 100, seed = 1;
   if (!program::readOption (argc, argv, "-minutes", 0.0, run.minutes) ||

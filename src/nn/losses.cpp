@@ -9,7 +9,9 @@ namespace symmatch {
   template T commSupLoss<T> (const RowMatrixT<T>&, const std::vector<int>&, const std::vector<int>&, RowMatrixT<T>*,   \
                              T, int);                                                                                  \
   template T commUnsLoss<T> (const RowMatrixT<T>&, const std::vector<int>&, const RowMatrixT<T>&,                      \
-                             const RowMatrixT<T>&, CommUnsGrad<T>*, T, int);
+                             const RowMatrixT<T>&, CommUnsGrad<T>*, T, int);                                           \
+  template T turnLoss<T> (const MatrixT<T>&, const MatrixT<T>&, const MatrixT<T>&, T, MatrixT<T>*, MatrixT<T>*,        \
+                          MatrixT<T>*, T);
 
 PCL_SYMMATCH_INSTANTIATE_LOSSES (float)
 PCL_SYMMATCH_INSTANTIATE_LOSSES (double)

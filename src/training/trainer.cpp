@@ -70,8 +70,11 @@ TrainerOptions::describe () const
          ", noise " + formatNumber (augmentation.noise) + ", outliers " + formatNumber (augmentation.outliers) +
          ", scale " + formatNumber (augmentation.scale) + ", rotation " + formatNumber (augmentation.rotation) +
          ", mirror " + formatNumber (augmentation.mirror) +
-         (augmentation.partial > 0 ? ", partial " + formatNumber (augmentation.partial) : "") + ", seed " +
-         std::to_string (seed) + ", threads " + std::to_string (threads);
+         (augmentation.partial > 0 ? ", partial " + formatNumber (augmentation.partial) : "") +
+         (loss.turn_weight > 0
+              ? ", turn " + formatNumber (loss.turn_weight) + ", turn_margin " + formatNumber (loss.turn_margin)
+              : "") +
+         ", seed " + std::to_string (seed) + ", threads " + std::to_string (threads);
 }
 
 bool
@@ -87,6 +90,11 @@ TrainerOptions::check (std::string& error) const
   }
   if (!(loss.tau > 0) || !std::isfinite (loss.tau) || !(loss.gamma >= 0) || !std::isfinite (loss.gamma)) {
     error = "tau must be positive and gamma non-negative";
+    return false;
+  }
+  if (!(loss.turn_weight >= 0) || !std::isfinite (loss.turn_weight) || !(loss.turn_margin >= 0) ||
+      !std::isfinite (loss.turn_margin)) {
+    error = "the turn loss's weight and margin must be non-negative numbers";
     return false;
   }
   if (threads < 0) {
@@ -160,6 +168,11 @@ Trainer::setShapes (std::vector<TrainingShape> shapes, std::string& error)
   if (options_.augmentation.rotation > 0 &&
       model_.getNormalization ().mode == InputNormalization::Mode::PRINCIPAL_FRAME) {
     error = "rotation augmentation has no effect on a model that normalises into the principal frame";
+    return false;
+  }
+  if (options_.loss.turn_weight > 0 && model_.getNormalization ().mode != InputNormalization::Mode::PRINCIPAL_FRAME) {
+    error = "the turn loss teaches a choice among the turns of the principal frame, and this model keeps the "
+            "clouds' own axes (-frame principal)";
     return false;
   }
   shapes_ = std::move (shapes);

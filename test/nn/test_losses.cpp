@@ -328,3 +328,55 @@ TEST (CommLosses, RejectMismatchedSizes)
   EXPECT_TRUE (std::isnan (commUnsLoss (rows, {0}, s, s_yy)));     // one index for two rows
   EXPECT_TRUE (std::isnan (commUnsLoss (rows, {0, 1}, s, s)));     // S_YYf of the wrong size
 }
+
+namespace {
+
+// Rows of unit length, as the network's embeddings are.
+Matrix
+unitRows (Eigen::Index rows, Eigen::Index cols, Random& random)
+{
+  Matrix m = randomMatrix<Matrix> (rows, cols, random);
+  m.rowwise ().normalize ();
+  return m;
+}
+
+}  // namespace
+
+TEST (TurnLoss, HandComputedCase)
+{
+  // Y: the two axes. X lies on Y's rows (D = 0); its turned copy is 60 degrees from the
+  // nearest of them (D = 2 - 2 cos 60 = 1): with margin 1.5 the gap is 0.5, over 2 points.
+  Matrix phi_y (2, 2), phi_x (2, 2), turned (2, 2);
+  phi_y << 1, 0, 0, 1;
+  phi_x = phi_y;
+  const double c = 0.5, s = std::sqrt (3.0) / 2;
+  turned << c, -s, -s, c;
+  EXPECT_NEAR (turnLoss (phi_x, turned, phi_y, 1.5), 2 * 0.5, 1e-12);
+  // A margin the turned copy already keeps: no loss and no gradient.
+  Matrix d_x = Matrix::Zero (2, 2), d_t = Matrix::Zero (2, 2), d_y = Matrix::Zero (2, 2);
+  EXPECT_EQ (turnLoss (phi_x, turned, phi_y, 0.9, &d_x, &d_t, &d_y), 0.0);
+  EXPECT_EQ (d_x.norm () + d_t.norm () + d_y.norm (), 0.0);
+}
+
+TEST (TurnLoss, GradientMatchesFiniteDifferences)
+{
+  Random random (11);
+  Matrix phi_x = unitRows (6, 4, random), turned = unitRows (6, 4, random), phi_y = unitRows (5, 4, random);
+  const double margin = 3.0, weight = 0.7;  // a margin no random embedding keeps: the loss acts
+  const auto loss = [&] { return weight * turnLoss (phi_x, turned, phi_y, margin); };
+  Matrix d_x = Matrix::Zero (6, 4), d_t = Matrix::Zero (6, 4), d_y = Matrix::Zero (5, 4);
+  ASSERT_GT (turnLoss (phi_x, turned, phi_y, margin, &d_x, &d_t, &d_y, weight), 0.0);
+  expectGradientMatches (phi_x.data (), phi_x.size (), loss, d_x.data ());
+  expectGradientMatches (turned.data (), turned.size (), loss, d_t.data ());
+  expectGradientMatches (phi_y.data (), phi_y.size (), loss, d_y.data ());
+}
+
+TEST (TurnLoss, RejectsMismatchedSizes)
+{
+  Random random (12);
+  const Matrix a = unitRows (4, 3, random), b = unitRows (5, 3, random), c = unitRows (4, 2, random);
+  EXPECT_TRUE (std::isnan (turnLoss (a, b, b, 0.2)));  // the turned copy has other points
+  EXPECT_TRUE (std::isnan (turnLoss (a, a, c, 0.2)));  // Y of another embedding size
+  Matrix small = Matrix::Zero (3, 3), d_t = Matrix::Zero (4, 3), d_y = Matrix::Zero (5, 3);
+  EXPECT_TRUE (std::isnan (turnLoss (a, a, b, 0.2, &small, &d_t, &d_y)));
+}

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <set>
 
 using namespace pcl::symmatch;
@@ -183,4 +184,16 @@ TEST (PrincipalFrame, TurnsAreTheEightProperRotationsOfTheAmbiguity)
     distinct.insert (std::vector<double> (turn.data (), turn.data () + 9));
   }
   EXPECT_EQ (distinct.size (), 8u);
+}
+
+TEST (PrincipalFrame, TurnsAreAGroup)
+{
+  // The turn loss turns a cloud in its training frame by a turn and must land on another
+  // candidate of the same frame: turn_a turn_b^T is a turn for every a, b.
+  const auto& turns = principalFrameTurns ();
+  for (const Eigen::Matrix3d& a : turns)
+    for (const Eigen::Matrix3d& b : turns) {
+      const Eigen::Matrix3d product = a * b.transpose ();
+      EXPECT_TRUE (std::any_of (turns.begin (), turns.end (), [&] (const Eigen::Matrix3d& t) { return t == product; }));
+    }
 }

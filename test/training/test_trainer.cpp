@@ -367,6 +367,16 @@ TEST (TrainerOptions, BadValuesAreRefused)
   options = TrainerOptions ();
   options.augmentation.outliers = 1.5;
   EXPECT_FALSE (options.check (error));
+  options = TrainerOptions ();
+  options.loss.turn_margin = std::nan ("");
+  EXPECT_FALSE (options.check (error));
+  options.loss.turn_margin = 0.2;
+  options.loss.turn_weight = -1;
+  EXPECT_FALSE (options.check (error));
+  // A run without the turn loss keeps the description (and checkpoints) it had before it existed.
+  EXPECT_EQ (TrainerOptions ().describe ().find ("turn"), std::string::npos);
+  options.loss.turn_weight = 1;
+  EXPECT_NE (options.describe ().find (", turn 1, turn_margin 0.2, "), std::string::npos);
   // The description names what decides the result.
   EXPECT_NE (TrainerOptions ().describe ().find ("objective sup"), std::string::npos);
   EXPECT_NE (TrainerOptions ().describe ().find ("lr 0.0001, "), std::string::npos);
@@ -403,6 +413,17 @@ TEST_F (TrainerTest, APrincipalFrameRunKeepsTheReferenceOfItsCurrentNetwork)
   Trainer refused (rotating, test::smallNetwork (), normalization);
   EXPECT_FALSE (refused.setShapes (shapes (), error));
   EXPECT_NE (std::string::npos, error.find ("rotation augmentation has no effect")) << error;
+
+  // The turn loss: a principal-frame run takes it, one in the clouds' own axes refuses it.
+  TrainerOptions turning = options_;
+  turning.loss.turn_weight = 1.0;
+  Trainer turned (turning, test::smallNetwork (), normalization);
+  ASSERT_TRUE (turned.setShapes (shapes (), error)) << error;
+  ASSERT_TRUE (turned.step (values, error)) << error;
+  EXPECT_GT (values.turn, 0.0);
+  Trainer own_axes (turning, test::smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (own_axes.setShapes (shapes (), error));
+  EXPECT_NE (std::string::npos, error.find ("-frame principal")) << error;
 }
 
 TEST_F (TrainerTest, ShapesAreOrientedLikeTheFirst)

@@ -5,6 +5,7 @@
 #include <pcl/symmatch/data/synthetic_figure.h>
 #include <pcl/symmatch/nn/input_normalization.h>
 #include <pcl/symmatch/nn/losses.h>
+#include <pcl/symmatch/nn/principal_frame.h>
 #include <pcl/symmatch/nn/soft_map.h>
 #include <pcl/symmatch/training/training_step.h>
 
@@ -55,7 +56,7 @@ smallBatch (bool partial = false)
 
 void
 checkEndToEndGradient (Objective objective, int comm_rows, MatchLoss match_loss = MatchLoss::POSITION,
-                       bool partial = false)
+                       bool partial = false, double turn_weight = 0.0)
 {
   PointNet<double> network (tinyConfig ());
   network.initialize (2);
@@ -64,6 +65,8 @@ checkEndToEndGradient (Objective objective, int comm_rows, MatchLoss match_loss 
   options.match_loss = match_loss;
   options.gamma = 0.7;
   options.comm_rows = comm_rows;
+  options.turn_weight = turn_weight;
+  options.turn_margin = 3.0;  // more than any tiny network's turns are apart: the term acts
   TrainingStep<double> step (network, options, 3);
   const std::vector<TrainingPair<double>> batch = smallBatch (partial);
   LossValues values;
@@ -77,8 +80,26 @@ checkEndToEndGradient (Objective objective, int comm_rows, MatchLoss match_loss 
   EXPECT_GT (values.nn, 0);
   if (objective != Objective::NN)
     EXPECT_GT (values.regularizer, 0);
+  if (turn_weight > 0)
+    EXPECT_GT (values.turn, 0);
   const std::vector<double> analytic = network.getGradients ();
   expectGradientMatches (network.getParameters ().data (), network.getParameters ().size (), loss, analytic.data ());
+}
+
+// The embeddings of one forward pass over the clouds, as a step takes its batch; offsets
+// receives where each cloud starts.
+MatrixT<double>
+forwardClouds (PointNet<double>& network, const std::vector<MatrixT<double>>& clouds, std::vector<int>& offsets)
+{
+  offsets.assign (1, 0);
+  for (const MatrixT<double>& cloud : clouds)
+    offsets.push_back (offsets.back () + int (cloud.rows ()));
+  MatrixT<double> points (offsets.back (), 3);
+  for (std::size_t c = 0; c < clouds.size (); ++c)
+    points.middleRows (offsets[c], clouds[c].rows ()) = clouds[c];
+  PointNet<double>::Tape tape;
+  EXPECT_TRUE (network.forward (points, offsets, tape));
+  return tape.embedding;
 }
 
 // Mean distance, as a fraction of the figure's height, between each point's predicted
@@ -124,6 +145,52 @@ TEST (TrainingStep, LikelihoodSupervisedGradientMatchesFiniteDifferences)
 TEST (TrainingStep, LikelihoodNnSymGradientMatchesFiniteDifferences)
 {
   checkEndToEndGradient (Objective::NN_NNSYM, 0, MatchLoss::LIKELIHOOD);
+}
+
+TEST (TrainingStep, TurnLossGradientMatchesFiniteDifferences)
+{
+  // With and without flipped copies, which the turned X follows in the batch.
+  for (Objective objective : {Objective::SUP, Objective::NN_NNSYM}) {
+    SCOPED_TRACE (objectiveName (objective));
+    checkEndToEndGradient (objective, 0, MatchLoss::LIKELIHOOD, true, 0.6);
+  }
+}
+
+TEST (TrainingStep, TheTurnLossSeesXInAnotherTurnOfItsFrame)
+{
+  // The term is turnLoss of X's embedding, Y's, and X's points turned by one of the 7 turns
+  // other than the identity, all from the one forward pass over the whole batch.
+  PointNet<double> network (tinyConfig ());
+  network.initialize (5);
+  const std::vector<TrainingPair<double>> batch = smallBatch ();
+  LossOptions options;
+  options.turn_weight = 0.5;
+  options.turn_margin = 3.0;
+  LossValues values;
+  ASSERT_TRUE (TrainingStep<double> (network, options, 9).computeGradients (batch, values));
+  EXPECT_NEAR (values.total, values.nn + options.gamma * values.regularizer + options.turn_weight * values.turn, 1e-12);
+  // Which turn each pair got is the step's to draw; the loss must be that of one of them.
+  bool matched = false;
+  for (std::size_t t0 = 1; t0 < 8 && !matched; ++t0)
+    for (std::size_t t1 = 1; t1 < 8 && !matched; ++t1) {
+      std::vector<MatrixT<double>> clouds;
+      for (std::size_t p = 0; p < batch.size (); ++p)
+        for (const MatrixT<double>& cloud :
+             {batch[p].x, batch[p].y,
+              MatrixT<double> (batch[p].x * principalFrameTurns ()[p == 0 ? t0 : t1].transpose ())})
+          clouds.push_back (cloud);
+      std::vector<int> offsets;
+      const MatrixT<double> embedding = forwardClouds (network, clouds, offsets);
+      const auto rows = [&] (std::size_t c) -> MatrixT<double> {
+        return embedding.middleRows (offsets[c], offsets[c + 1] - offsets[c]);
+      };
+      double expected = 0;
+      for (std::size_t p = 0; p < batch.size (); ++p)
+        expected +=
+            turnLoss (rows (3 * p), rows (3 * p + 2), rows (3 * p + 1), options.turn_margin) / double (batch.size ());
+      matched = std::abs (expected - values.turn) < 1e-9 * std::max (1.0, values.turn);
+    }
+  EXPECT_TRUE (matched) << "turn loss " << values.turn;
 }
 
 TEST (TrainingStep, DataParallelGradientsEqualTheWholeBatchGradient)
@@ -221,22 +288,17 @@ TEST (TrainingStep, TheLikelihoodLossReplacesLnnOnly)
   ASSERT_TRUE (TrainingStep<double> (network, options).computeGradients (batch, likelihood));
   EXPECT_NEAR (likelihood.regularizer, position.regularizer, 1e-12);
 
-  std::vector<int> offsets{0};
+  std::vector<MatrixT<double>> clouds;
   for (const TrainingPair<double>& pair : batch) {
-    offsets.push_back (offsets.back () + int (pair.x.rows ()));
-    offsets.push_back (offsets.back () + int (pair.y.rows ()));
+    clouds.push_back (pair.x);
+    clouds.push_back (pair.y);
   }
-  MatrixT<double> points (offsets.back (), 3);
-  for (std::size_t p = 0; p < batch.size (); ++p) {
-    points.middleRows (offsets[2 * p], batch[p].x.rows ()) = batch[p].x;
-    points.middleRows (offsets[2 * p + 1], batch[p].y.rows ()) = batch[p].y;
-  }
-  PointNet<double>::Tape tape;
-  ASSERT_TRUE (network.forward (points, offsets, tape));
+  std::vector<int> offsets;
+  const MatrixT<double> embedding = forwardClouds (network, clouds, offsets);
   double expected = 0;
   for (std::size_t p = 0; p < batch.size (); ++p) {
-    const MatrixT<double> phi_x = tape.embedding.middleRows (offsets[2 * p], batch[p].x.rows ());
-    const MatrixT<double> phi_y = tape.embedding.middleRows (offsets[2 * p + 1], batch[p].y.rows ());
+    const MatrixT<double> phi_x = embedding.middleRows (offsets[2 * p], batch[p].x.rows ());
+    const MatrixT<double> phi_y = embedding.middleRows (offsets[2 * p + 1], batch[p].y.rows ());
     RowMatrixT<double> s;
     softMap (phi_x, phi_y, options.tau, s);
     expected += likelihoodLoss (s, batch[p].map_xy) / double (batch.size ());

@@ -73,6 +73,66 @@ likelihoodLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& map_xy, Row
   return loss;
 }
 
+namespace detail {
+
+/** \brief For each row of a, the row of b of greatest product (nearest, for unit rows) and
+ * the mean over a's rows of the squared distance to it, 2 - 2 a_i . b_j.
+ */
+template <typename Scalar>
+Scalar
+nearestRowScore (const MatrixT<Scalar>& a, const MatrixT<Scalar>& b, std::vector<Eigen::Index>& nearest)
+{
+  MatrixT<Scalar> products (a.rows (), b.rows ());
+  multiply (a, b.transpose (), products);
+  nearest.resize (std::size_t (a.rows ()));
+  Scalar sum = 0;
+  for (Eigen::Index i = 0; i < a.rows (); ++i)
+    sum += Scalar (2) - Scalar (2) * products.row (i).maxCoeff (&nearest[std::size_t (i)]);
+  return sum / Scalar (a.rows ());
+}
+
+/** \brief Adds scale * dD/da and dD/db of nearestRowScore's D to da and db. */
+template <typename Scalar>
+void
+nearestRowScoreBackward (const MatrixT<Scalar>& a, const MatrixT<Scalar>& b, const std::vector<Eigen::Index>& nearest,
+                         Scalar scale, MatrixT<Scalar>& da, MatrixT<Scalar>& db)
+{
+  const Scalar g = Scalar (-2) * scale / Scalar (a.rows ());
+  for (Eigen::Index i = 0; i < a.rows (); ++i) {
+    da.row (i) += g * b.row (nearest[std::size_t (i)]);
+    db.row (nearest[std::size_t (i)]) += g * a.row (i);
+  }
+}
+
+}  // namespace detail
+
+template <typename Scalar>
+Scalar
+turnLoss (const MatrixT<Scalar>& phi_x, const MatrixT<Scalar>& phi_turned, const MatrixT<Scalar>& phi_y, Scalar margin,
+          MatrixT<Scalar>* d_x, MatrixT<Scalar>* d_turned, MatrixT<Scalar>* d_y, Scalar weight)
+{
+  const bool gradients = d_x || d_turned || d_y;
+  if (phi_x.rows () == 0 || phi_y.rows () == 0 || phi_turned.rows () != phi_x.rows () ||
+      phi_turned.cols () != phi_x.cols () || phi_y.cols () != phi_x.cols () ||
+      (gradients && !(d_x && d_turned && d_y && d_x->rows () == phi_x.rows () && d_x->cols () == phi_x.cols () &&
+                      d_turned->rows () == phi_x.rows () && d_turned->cols () == phi_x.cols () &&
+                      d_y->rows () == phi_y.rows () && d_y->cols () == phi_y.cols ()))) {
+    PCL_ERROR ("[pcl::symmatch::turnLoss] the embeddings (or their gradients) disagree in size\n");
+    return std::numeric_limits<Scalar>::quiet_NaN ();
+  }
+  std::vector<Eigen::Index> nearest_x, nearest_turned;
+  const Scalar n = Scalar (phi_x.rows ());
+  const Scalar gap = detail::nearestRowScore (phi_x, phi_y, nearest_x) + margin -
+                     detail::nearestRowScore (phi_turned, phi_y, nearest_turned);
+  if (!(gap > 0))
+    return Scalar (0);
+  if (gradients) {
+    detail::nearestRowScoreBackward (phi_x, phi_y, nearest_x, weight * n, *d_x, *d_y);
+    detail::nearestRowScoreBackward (phi_turned, phi_y, nearest_turned, -weight * n, *d_turned, *d_y);
+  }
+  return n * gap;
+}
+
 template <typename Scalar>
 Scalar
 commSupLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& sym_x, const std::vector<int>& sym_y,

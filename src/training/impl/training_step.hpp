@@ -4,6 +4,7 @@
 #include "nn/impl/losses.hpp"
 #include "nn/impl/point_net.hpp"
 #include "nn/impl/soft_map.hpp"
+#include <pcl/symmatch/nn/principal_frame.h>
 #include <pcl/symmatch/training/training_step.h>
 
 #include <pcl/console/print.h>
@@ -23,11 +24,19 @@ template <typename Scalar>
 TrainingStep<Scalar>::~TrainingStep () = default;
 
 template <typename Scalar>
+bool
+TrainingStep<Scalar>::flippedCopies () const
+{
+  return options_.objective == Objective::NN_NNSYM || options_.objective == Objective::UNSUP;
+}
+
+template <typename Scalar>
 int
 TrainingStep<Scalar>::cloudsPerPair () const
 {
-  // Per pair the batch holds X, Y, or X, Xf, Y, Yf when a flipped copy is needed.
-  return options_.objective == Objective::NN || options_.objective == Objective::SUP ? 2 : 4;
+  // Per pair the batch holds X, Y, or X, Xf, Y, Yf when a flipped copy is needed, then the
+  // turned X when there is a turn loss.
+  return (flippedCopies () ? 4 : 2) + (options_.turn_weight > 0 ? 1 : 0);
 }
 
 template <typename Scalar>
@@ -50,9 +59,10 @@ TrainingStep<Scalar>::checkBatch (const std::vector<TrainingPair<Scalar>>& batch
     return false;
   }
   if (!(options_.tau > 0) || !std::isfinite (options_.tau) || !std::isfinite (options_.gamma) || options_.gamma < 0 ||
-      options_.flip_axis < 0 || options_.flip_axis > 2) {
-    PCL_ERROR ("[pcl::symmatch::TrainingStep::checkBatch] tau must be positive, gamma non-negative and the flip axis "
-               "0, 1 or 2\n");
+      options_.flip_axis < 0 || options_.flip_axis > 2 || !(options_.turn_weight >= 0) ||
+      !std::isfinite (options_.turn_weight) || !(options_.turn_margin >= 0) || !std::isfinite (options_.turn_margin)) {
+    PCL_ERROR ("[pcl::symmatch::TrainingStep::checkBatch] tau must be positive, gamma and the turn loss's weight and "
+               "margin finite and non-negative, and the flip axis 0, 1 or 2\n");
     return false;
   }
   const bool needs_symmetry = options_.objective == Objective::SUP || options_.objective == Objective::NN_NNSYM;
@@ -82,24 +92,37 @@ TrainingStep<Scalar>::flip (const MatrixT<Scalar>& points) const
 }
 
 template <typename Scalar>
-bool
-TrainingStep<Scalar>::forwardBatch (const std::vector<TrainingPair<Scalar>>& batch, std::vector<int>& offsets)
+MatrixT<Scalar>
+TrainingStep<Scalar>::turn (const MatrixT<Scalar>& points, std::uint64_t seed) const
 {
-  const int per_pair = cloudsPerPair ();
-  offsets.assign (1, 0);
-  for (const auto& pair : batch)
-    for (int c = 0; c < per_pair; ++c)
-      offsets.push_back (offsets.back () + int (c < per_pair / 2 ? pair.x.rows () : pair.y.rows ()));
-  points_.resize (offsets.back (), 3);
+  // The turns are a group whose first element is the identity, so that a cloud in its
+  // training frame, turned by one of the others, is the cloud in another of its candidates.
+  const Eigen::Matrix3d& turn = principalFrameTurns ()[1 + std::size_t (seed % 7)];
+  return points * turn.transpose ().cast<Scalar> ();
+}
+
+template <typename Scalar>
+bool
+TrainingStep<Scalar>::forwardBatch (const std::vector<TrainingPair<Scalar>>& batch,
+                                    const std::vector<std::uint64_t>& seeds, std::vector<int>& offsets)
+{
+  std::vector<MatrixT<Scalar>> clouds;
   for (std::size_t p = 0; p < batch.size (); ++p) {
-    const int* o = &offsets[p * per_pair];
-    points_.middleRows (o[0], batch[p].x.rows ()) = batch[p].x;
-    points_.middleRows (o[per_pair / 2], batch[p].y.rows ()) = batch[p].y;
-    if (per_pair == 4) {
-      points_.middleRows (o[1], batch[p].x.rows ()) = flip (batch[p].x);
-      points_.middleRows (o[3], batch[p].y.rows ()) = flip (batch[p].y);
-    }
+    clouds.push_back (batch[p].x);
+    if (flippedCopies ())
+      clouds.push_back (flip (batch[p].x));
+    clouds.push_back (batch[p].y);
+    if (flippedCopies ())
+      clouds.push_back (flip (batch[p].y));
+    if (options_.turn_weight > 0)
+      clouds.push_back (turn (batch[p].x, seeds[first_pair_ + p]));
   }
+  offsets.assign (1, 0);
+  for (const MatrixT<Scalar>& cloud : clouds)
+    offsets.push_back (offsets.back () + int (cloud.rows ()));
+  points_.resize (offsets.back (), 3);
+  for (std::size_t c = 0; c < clouds.size (); ++c)
+    points_.middleRows (offsets[c], clouds[c].rows ()) = clouds[c];
   network_.zeroGradients ();
   return network_.forward (points_, offsets, tape_);
 }
@@ -108,9 +131,12 @@ template <typename Scalar>
 std::vector<typename TrainingStep<Scalar>::CloudEmbedding*>
 TrainingStep<Scalar>::batchOrder (PairEmbeddings& phi) const
 {
-  if (cloudsPerPair () == 4)
-    return {&phi.x, &phi.x_flipped, &phi.y, &phi.y_flipped};
-  return {&phi.x, &phi.y};
+  std::vector<CloudEmbedding*> order = {&phi.x, &phi.y};
+  if (flippedCopies ())
+    order = {&phi.x, &phi.x_flipped, &phi.y, &phi.y_flipped};
+  if (options_.turn_weight > 0)
+    order.push_back (&phi.x_turned);
+  return order;
 }
 
 template <typename Scalar>
@@ -137,15 +163,17 @@ template <typename Scalar>
 bool
 TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>& batch, LossValues& values)
 {
-  std::vector<int> offsets;
-  if (!checkBatch (batch) || !forwardBatch (batch, offsets))
+  if (!checkBatch (batch))
     return false;
   // One seed per pair of the global batch, drawn by every process alike, so that a pair's
-  // sampled rows do not depend on how the batch is split over processes.
+  // sampled rows and turn do not depend on how the batch is split over processes.
   const std::size_t global_pairs = global_pairs_ > 0 ? global_pairs_ : batch.size ();
   std::vector<std::uint64_t> seeds (global_pairs);
   for (std::uint64_t& seed : seeds)
     seed = random_->next ();
+  std::vector<int> offsets;
+  if (!forwardBatch (batch, seeds, offsets))
+    return false;
 
   const Scalar weight = Scalar (1) / Scalar (global_pairs);  // the batch loss is the mean over pairs
   d_embedding_.setZero (tape_.embedding.rows (), tape_.embedding.cols ());
@@ -158,17 +186,19 @@ TrainingStep<Scalar>::computeGradients (const std::vector<TrainingPair<Scalar>>&
     setPairGradients (o, phi);
     values.nn += double (weight * loss.nn);
     values.regularizer += double (weight * loss.regularizer);
+    values.turn += double (weight * loss.turn);
   }
   network_.backward (tape_, d_embedding_);
   if (reduce_) {
     std::vector<Scalar>& gradients = network_.getGradients ();
     reduce_ (gradients.data (), gradients.size ());
-    Scalar losses[2] = {Scalar (values.nn), Scalar (values.regularizer)};
-    reduce_ (losses, 2);
+    Scalar losses[3] = {Scalar (values.nn), Scalar (values.regularizer), Scalar (values.turn)};
+    reduce_ (losses, 3);
     values.nn = double (losses[0]);
     values.regularizer = double (losses[1]);
+    values.turn = double (losses[2]);
   }
-  values.total = values.nn + options_.gamma * values.regularizer;
+  values.total = values.nn + options_.gamma * values.regularizer + options_.turn_weight * values.turn;
   return true;
 }
 
@@ -177,17 +207,25 @@ typename TrainingStep<Scalar>::PairLoss
 TrainingStep<Scalar>::pairLoss (const TrainingPair<Scalar>& pair, PairEmbeddings& phi, Scalar weight,
                                 std::uint64_t seed)
 {
+  PairLoss loss{Scalar (0), Scalar (0), Scalar (0)};
   switch (options_.objective) {
   case Objective::NN:
-    return nnObjective (pair, phi, weight);
+    loss = nnObjective (pair, phi, weight);
+    break;
   case Objective::NN_NNSYM:
-    return nnNnsymObjective (pair, phi, weight);
+    loss = nnNnsymObjective (pair, phi, weight);
+    break;
   case Objective::SUP:
-    return supObjective (pair, phi, weight);
+    loss = supObjective (pair, phi, weight);
+    break;
   case Objective::UNSUP:
-    return unsupObjective (pair, phi, weight, seed);
+    loss = unsupObjective (pair, phi, weight, seed);
+    break;
   }
-  return {Scalar (0), Scalar (0)};
+  if (options_.turn_weight > 0)
+    loss.turn = turnLoss (phi.x.phi, phi.x_turned.phi, phi.y.phi, Scalar (options_.turn_margin), &phi.x.d_phi,
+                          &phi.x_turned.d_phi, &phi.y.d_phi, weight * Scalar (options_.turn_weight));
+  return loss;
 }
 
 template <typename Scalar>
@@ -196,7 +234,7 @@ TrainingStep<Scalar>::nnObjective (const TrainingPair<Scalar>& pair, PairEmbeddi
 {
   const Scalar nn = pairMatchLoss (pair, phi, weight);
   pairMatchBackward (phi);
-  return {nn, Scalar (0)};
+  return {nn, Scalar (0), Scalar (0)};
 }
 
 template <typename Scalar>
@@ -210,7 +248,7 @@ TrainingStep<Scalar>::nnNnsymObjective (const TrainingPair<Scalar>& pair, PairEm
   regularizer += Scalar (0.5) * flipMatchLoss (pair.x, pair.sym_x, phi.x, phi.x_flipped, half_weight);
   regularizer += Scalar (0.5) * flipMatchLoss (pair.y, pair.sym_y, phi.y, phi.y_flipped, half_weight);
   pairMatchBackward (phi);
-  return {nn, regularizer};
+  return {nn, regularizer, Scalar (0)};
 }
 
 template <typename Scalar>
@@ -221,7 +259,7 @@ TrainingStep<Scalar>::supObjective (const TrainingPair<Scalar>& pair, PairEmbedd
   const Scalar comm = commSupLoss (s_xy_, pair.sym_x, pair.sym_y, &ds_xy_, weight * Scalar (options_.gamma),
                                    network_.getNumberOfThreads ());
   pairMatchBackward (phi);
-  return {nn, comm};
+  return {nn, comm, Scalar (0)};
 }
 
 template <typename Scalar>
@@ -250,7 +288,7 @@ TrainingStep<Scalar>::unsupObjective (const TrainingPair<Scalar>& pair, PairEmbe
     phi.x_flipped.d_phi.row (rows[k]) += d_phi_xf_rows.row (k);
   softMapBackward (phi.y.phi, phi.y_flipped.phi, s_aux_, tau, ds_aux_, phi.y.d_phi, phi.y_flipped.d_phi, threads);
   pairMatchBackward (phi);
-  return {nn, comm};
+  return {nn, comm, Scalar (0)};
 }
 
 template <typename Scalar>
@@ -332,6 +370,8 @@ TrainingStep<Scalar>::stepFlops (std::size_t n_pairs, std::size_t n) const
     const double r = options_.comm_rows <= 0 || std::size_t (options_.comm_rows) >= n ? nn : options_.comm_rows;
     per_pair += 6 * r * nn * k + soft_map + 12 * r * nn * nn;
   }
+  if (options_.turn_weight > 0)  // the nearest rows of X and of the turned X in Y
+    per_pair += 4 * nn * nn * k;
   return flops + double (n_pairs) * per_pair;
 }
 
@@ -349,7 +389,7 @@ TrainingStep<Scalar>::stepBytes (std::size_t n_pairs, std::size_t n) const
   const double points = double (n_pairs) * double (cloudsPerPair ()) * double (n), nn = double (n);
   // A pair's soft maps and their gradients (X -> Y; and X -> Xf or Y -> Yf with flipped
   // copies), the rows of the unsupervised estimator, and two n x n temporaries of the losses.
-  const double maps = cloudsPerPair () == 4 ? 4.0 : 2.0;
+  const double maps = flippedCopies () ? 4.0 : 2.0;
   double rows = 0.0;
   if (options_.objective == Objective::UNSUP)
     rows = options_.comm_rows <= 0 ? nn : std::min (nn, double (options_.comm_rows));

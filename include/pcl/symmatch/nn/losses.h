@@ -42,6 +42,23 @@ Scalar
 commSupLoss (const RowMatrixT<Scalar>& s, const std::vector<int>& sym_x, const std::vector<int>& sym_y,
              RowMatrixT<Scalar>* ds = nullptr, Scalar weight = Scalar (1), int threads = 1);
 
+/** \brief Turn loss of one pair (doc/training.md, "Frames"): a cloud in a turn of its
+ * principal frame other than the one training orients it to must score at least margin
+ * worse against Y than the cloud in its own turn, by the score a model chooses turns by
+ * (EmbeddingModel::frameScore: the mean over a cloud's rows of the squared distance to the
+ * nearest row of the reference, which Y's embeddings stand for here). With D that score,
+ * the loss is n_X max(0, D(phi_x) + margin - D(phi_turned)), summed over X's points as the
+ * match losses are. phi_x and phi_turned are the same points' embeddings (n_X x k) in the two
+ * turns, phi_y Y's (n_Y x k), all rows of unit length. When the gradients are given, adds
+ * weight * dL/dphi to them (at a tie of two nearest rows, that of the first). Returns NaN
+ * (PCL_ERROR) if sizes disagree.
+ */
+template <typename Scalar>
+Scalar
+turnLoss (const MatrixT<Scalar>& phi_x, const MatrixT<Scalar>& phi_turned, const MatrixT<Scalar>& phi_y, Scalar margin,
+          MatrixT<Scalar>* d_x = nullptr, MatrixT<Scalar>* d_turned = nullptr, MatrixT<Scalar>* d_y = nullptr,
+          Scalar weight = Scalar (1));
+
 /** \brief Gradient slots of commUnsLoss; each is added to.
  * \ingroup symmatch
  */

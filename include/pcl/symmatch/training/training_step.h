@@ -75,14 +75,21 @@ struct LossOptions
   int comm_rows = 256;
   /** \brief The axis the flipped clouds Xf, Yf are reflected along (0 = x). */
   int flip_axis = 0;
+  /** \brief Weight of the turn loss (turnLoss), 0 for none. With it, every pair's X is also
+   * seen in one of the 7 other turns of principalFrameTurns (drawn by the pair's seed), which
+   * must score turn_margin worse against Y than X does: it teaches the frame choice of
+   * principal-frame models (doc/training.md, "Frames").
+   */
+  double turn_weight = 0.0;
+  double turn_margin = 0.2;
 };
 
-/** \brief Batch means of the loss and of its two terms.
+/** \brief Batch means of the loss and of its terms (the turn loss's unweighted, as the regularizer's).
  * \ingroup symmatch
  */
 struct LossValues
 {
-  double total = 0, nn = 0, regularizer = 0;
+  double total = 0, nn = 0, regularizer = 0, turn = 0;
 };
 
 /** \brief Forward, losses and backward of one batch of pairs through one network (Siamese:
@@ -162,31 +169,41 @@ private:
     MatrixT<Scalar> phi, d_phi;
   };
   /** \brief The embeddings of one pair's clouds; the flipped copies Xf, Yf stay empty when the
-   * objective has none.
+   * objective has none, the turned X when there is no turn loss.
    */
   struct PairEmbeddings
   {
-    CloudEmbedding x, x_flipped, y, y_flipped;
+    CloudEmbedding x, x_flipped, y, y_flipped, x_turned;
   };
   /** \brief One pair's loss terms, unweighted: L_NN of X -> Y and the objective's regularizer. */
   struct PairLoss
   {
-    Scalar nn, regularizer;
+    Scalar nn, regularizer, turn;
   };
 
   bool
   checkBatch (const std::vector<TrainingPair<Scalar>>& batch) const;
   int
   cloudsPerPair () const;
+  /** \brief Whether the objective needs the flipped copies Xf, Yf. */
+  bool
+  flippedCopies () const;
   /** \brief The points reflected along the options' flip axis. */
   MatrixT<Scalar>
   flip (const MatrixT<Scalar>& points) const;
+  /** \brief The pair's X in the other turn of principalFrameTurns its seed draws. */
+  MatrixT<Scalar>
+  turn (const MatrixT<Scalar>& points, std::uint64_t seed) const;
   /** \brief Zeroes the gradients and runs the network over all the batch's clouds; offsets
-   * receives where each cloud starts in the batch (and, last, its size).
+   * receives where each cloud starts in the batch (and, last, its size). seeds are the
+   * global batch's pair seeds.
    */
   bool
-  forwardBatch (const std::vector<TrainingPair<Scalar>>& batch, std::vector<int>& offsets);
-  /** \brief The pair's clouds in the batch's order: X, Y, or X, Xf, Y, Yf with flipped copies. */
+  forwardBatch (const std::vector<TrainingPair<Scalar>>& batch, const std::vector<std::uint64_t>& seeds,
+                std::vector<int>& offsets);
+  /** \brief The pair's clouds in the batch's order: X, Y, or X, Xf, Y, Yf with flipped copies,
+   * then the turned X with a turn loss.
+   */
   std::vector<CloudEmbedding*>
   batchOrder (PairEmbeddings& phi) const;
   /** \brief Copies out the embeddings of the pair whose clouds start at offsets[0], with zero gradients. */
