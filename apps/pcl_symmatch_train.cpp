@@ -268,6 +268,10 @@ readSettings (int argc, char** argv, Settings& settings)
     print_error ("-init: %s\n", error.c_str ());
     return 1;
   }
+  if (options.loss.turn_weight > 0 && settings.frame != InputNormalization::Mode::PRINCIPAL_FRAME) {
+    print_error ("-turn teaches a choice among the turns of the principal frame: it needs -frame principal\n");
+    return 1;
+  }
   settings.reference_only = find_switch (argc, argv, "-reference_only");
   if (settings.reference_only &&
       (!settings.initial || settings.initial->getNormalization ().mode != InputNormalization::Mode::PRINCIPAL_FRAME)) {

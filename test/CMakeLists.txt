@@ -86,6 +86,8 @@ symmatch_expect_failure(train_synthetic_no_output "expected one output model pat
 symmatch_expect_failure(train_synthetic_unwritable "No such file"
   $<TARGET_FILE:pcl_symmatch_train_synthetic> -iterations 1 -pairs 2 -points 64 -pool 200
   ${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/out.model)
+symmatch_expect_failure(train_turn_without_principal_frame "-turn teaches a choice among the turns of the principal frame"
+  $<TARGET_FILE:pcl_symmatch_train> -turn 1 out.model)
 symmatch_expect_failure(match_bad_zoomout_k1 "-zoomout_k1 (5) must be at least -zoomout_k0 (20)"
   $<TARGET_FILE:pcl_symmatch_match> -zoomout -zoomout_k1 5 a.ply b.ply)
 symmatch_expect_failure(match_no_match_and_max_distance "-no_match sets the largest descriptor distance"
