@@ -175,7 +175,7 @@ private:
   {
     CloudEmbedding x, x_flipped, y, y_flipped, x_turned;
   };
-  /** \brief One pair's loss terms, unweighted: L_NN of X -> Y and the objective's regularizer. */
+  /** \brief One pair's loss terms, unweighted: L_NN of X -> Y, the objective's regularizer and the turn loss. */
   struct PairLoss
   {
     Scalar nn, regularizer, turn;
