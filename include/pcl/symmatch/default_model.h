@@ -13,9 +13,9 @@ std::string
 getDefaultModelPath ();
 
 /** \brief The model the symmetry program (and pcl_symmatch_eval -task symmetry) uses when
-  * none is given, found as getDefaultModelPath () finds its own. It was trained with mirror
-  * images and finds left/right symmetry far better than the default model
-  * (models/README.md). Empty when it is not there.
+  * none is given, found as getDefaultModelPath () finds its own. A symmetry model must have
+  * been trained with mirror images (models/README.md); the installed one may be the default
+  * model itself. Empty when it is not there.
   */
 std::string
 getDefaultSymmetryModelPath ();
