@@ -45,7 +45,7 @@ include(CMakePackageConfigHelpers)
 # The models the apps use by default, one for matching and one for symmetry maps (today the
 # same model; models/README.md says which data trained them).
 set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup_likelihood_mirror_principal_partial_turn.model)
-set(SYMMATCH_SYMMETRY_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup_likelihood_mirror_principal_partial_turn.model)
+set(SYMMATCH_SYMMETRY_MODEL ${SYMMATCH_DEFAULT_MODEL})
 set(SYMMATCH_MODEL_DIR ${CMAKE_INSTALL_DATADIR}/pcl_symmatch/models)
 # Installs source as the model called name and sets from_libdir_var to its path relative to
 # the installed library, which is how the library finds it.
