@@ -48,6 +48,7 @@ printUsage (const char* program)
               "  -fpfh_radius F       FPFH radius, same unit (default 0.2)\n"
               "  -shot_radius F       SHOT radius, same unit (default 0.15)\n"
               "%s"
+              "%s"
               "  -zoomout_basis B     mesh (default) or cloud: the Laplacian ZoomOut uses; faust_n and\n"
               "                       -resample are always refined on their clouds, a -partial source on\n"
               "                       the mesh it keeps\n"
@@ -80,7 +81,8 @@ printUsage (const char* program)
               "Errors are geodesic distances on the target divided by sqrt (its area); the table gives\n"
               "them x100 and x1000 (the unit of the paper's tables).\n",
               program, program::defaultModelText (getDefaultModelPath ()).c_str (),
-              program::defaultModelText (getDefaultSymmetryModelPath ()).c_str (), program::zoomout_usage);
+              program::defaultModelText (getDefaultSymmetryModelPath ()).c_str (), program::zoomout_usage,
+              program::zoomout_partial_usage);
 }
 
 /** \brief The items of a comma-separated list; false for an empty one. */
@@ -195,9 +197,10 @@ main (int argc, char** argv)
       "-normal_radius", "-fpfh_radius", "-shot_radius", "-zoomout_basis", "-noise_seed", "-rotate",
       "-resample",      "-density",     "-motion_seed", "-split",         "-pairs",      "-cache",
       "-csv",           "-curve",       "-svg",         "-threads",       "-partial",    "-max_distance"};
-  const int status = program::parseArguments (argc, argv, program::withZoomOutOptions (options),
-                                              {"-zoomout", "-aligned", "-vote", "-partial_targets", "-no_match"}, 0,
-                                              "no file arguments", printUsage, files);
+  const int status =
+      program::parseArguments (argc, argv, program::withZoomOutOptions (options),
+                               {"-zoomout", "-zoomout_partial", "-aligned", "-vote", "-partial_targets", "-no_match"},
+                               0, "no file arguments", printUsage, files);
   if (status >= 0)
     return status;
 

@@ -39,10 +39,11 @@ printUsage (const char* program)
               "                     finds each shape's frame itself)\n"
               "%s"
               "%s"
+              "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
               program, program::defaultModelText (getDefaultModelPath ()).c_str (), program::max_distance_usage,
-              program::frame_choice_usage, program::zoomout_usage);
+              program::frame_choice_usage, program::zoomout_usage, program::zoomout_partial_usage);
 }
 
 }  // namespace
@@ -53,8 +54,8 @@ main (int argc, char** argv)
   std::vector<std::string> files;
   const int status = program::parseArguments (
       argc, argv, program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-max_distance", "-threads"}),
-      {"-reciprocal", "-aligned", "-vote", "-zoomout", "-no_match"}, 2, "a source and a target shape", printUsage,
-      files);
+      {"-reciprocal", "-aligned", "-vote", "-zoomout", "-zoomout_partial", "-no_match"}, 2,
+      "a source and a target shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path;

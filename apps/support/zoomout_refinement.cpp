@@ -39,6 +39,11 @@ readZoomOut (int argc, char** argv, int threads, bool& enabled, ZoomOutOptions& 
     if (!readOption (argc, argv, name, std::numeric_limits<int>::min (), *value))
       return false;
   }
+  options.partial = pcl::console::find_switch (argc, argv, "-zoomout_partial");
+  if (options.partial && !enabled) {
+    pcl::console::print_error ("-zoomout_partial needs -zoomout\n");
+    return false;
+  }
   if (options.k_start < 1 || options.step < 1) {
     pcl::console::print_error ("-zoomout_k0 and -zoomout_step must be at least 1 (got %d and %d)\n", options.k_start,
                                options.step);
@@ -79,8 +84,8 @@ refineWithZoomOut (const LaplacianBasis& source, const LaplacianBasis& target, c
     pcl::console::print_error ("ZoomOut: %s\n", error.c_str ());
     return false;
   }
-  pcl::console::print_info ("ZoomOut %d -> %d, step %d: %.0f ms\n", options.k_start, options.k_end, options.step,
-                            timer.toc ());
+  pcl::console::print_info ("ZoomOut %d -> %d, step %d%s: %.0f ms\n", options.k_start, options.k_end, options.step,
+                            options.partial ? ", rectangular maps" : "", timer.toc ());
   return true;
 }
 

@@ -22,15 +22,21 @@ constexpr const char* zoomout_usage =
     "  -zoomout_k1 N      last basis size, less than each shape's point count (default 100)\n"
     "  -zoomout_step N    basis size step (default 5)\n";
 
+/** \brief The usage lines of -zoomout_partial, for the programs that match two shapes. */
+constexpr const char* zoomout_partial_usage =
+    "  -zoomout_partial   one shape is a part of the other (a cut or holed scan), both on one\n"
+    "                     scale: ZoomOut fits rectangular maps sized by their areas\n";
+
 /** \brief options followed by the options of ZoomOut, for parseArguments (-zoomout itself is a
  * switch).
  */
 std::vector<std::string>
 withZoomOutOptions (std::vector<std::string> options);
 
-/** \brief Reads -zoomout and its options into options (threads from -threads); false with a
- * one-line error for a value that is not a whole number, a schedule that is not
- * 1 <= k0 <= k1 with step >= 1, or options without -zoomout.
+/** \brief Reads -zoomout and its options into options (threads from -threads; -zoomout_partial,
+ * a switch the program must accept, into ZoomOutOptions::partial); false with a one-line
+ * error for a value that is not a whole number, a schedule that is not 1 <= k0 <= k1 with
+ * step >= 1, or options without -zoomout.
  */
 bool
 readZoomOut (int argc, char** argv, int threads, bool& enabled, ZoomOutOptions& options);

@@ -30,6 +30,18 @@ basisProblem (const LaplacianBasis& basis, const char* name)
   return {};
 }
 
+/** \brief How many of eigenvalues lie at or below bound, between 1 and k: the basis size
+ * whose frequencies reach those of the other shape's first k functions.
+ */
+Eigen::Index
+sizeAtFrequency (const Eigen::VectorXd& eigenvalues, double bound, int k)
+{
+  Eigen::Index count = 0;
+  while (count < k && eigenvalues[count] <= bound)
+    ++count;
+  return std::max<Eigen::Index> (1, count);
+}
+
 }  // namespace
 
 bool
@@ -74,30 +86,34 @@ zoomOut (const LaplacianBasis& source, const LaplacianBasis& target, const ZoomO
 
   std::vector<int> current = map;
   for (int k = options.k_start;; k = std::min (k + options.step, options.k_end)) {
+    // A part's eigenvalues grow faster than the whole's: it gets the functions up to the
+    // whole's k-th frequency, the whole k.
+    const Eigen::Index ks = options.partial ? sizeAtFrequency (source.eigenvalues, target.eigenvalues[k - 1], k) : k;
+    const Eigen::Index kt = options.partial ? sizeAtFrequency (target.eigenvalues, source.eigenvalues[k - 1], k) : k;
     // The least-squares fit over the matched rows: (X^T M X) C = X^T M Y[map].
     const Eigen::Index rows = static_cast<Eigen::Index> (matched.size ());
-    Eigen::MatrixXd plain (rows, k), weighted (rows, k), pulled (rows, k);
+    Eigen::MatrixXd plain (rows, ks), weighted (rows, ks), pulled (rows, kt);
     for (Eigen::Index r = 0; r < rows; ++r) {
       const int i = matched[r];
-      plain.row (r) = source.eigenvectors.row (i).head (k);
+      plain.row (r) = source.eigenvectors.row (i).head (ks);
       weighted.row (r) = source.mass[i] * plain.row (r);
-      pulled.row (r) = target.eigenvectors.row (current[i]).head (k);
+      pulled.row (r) = target.eigenvectors.row (current[i]).head (kt);
     }
     // Products of n k^2 stay on one thread: threading them gains little and, on a machine
     // with a busy core, made a whole run five times slower.
-    Eigen::MatrixXd gram (k, k), right (k, k);
+    Eigen::MatrixXd gram (ks, ks), right (ks, kt);
     multiply (weighted.transpose (), plain, gram);
     multiply (weighted.transpose (), pulled, right);
     const Eigen::LLT<Eigen::MatrixXd> cholesky (gram);
     if (cholesky.info () != Eigen::Success) {
-      error = "the matched source points do not span " + std::to_string (k) + " basis functions";
+      error = "the matched source points do not span " + std::to_string (ks) + " basis functions";
       return false;
     }
     const Eigen::MatrixXd c_transpose = cholesky.solve (right).transpose ();
 
-    Eigen::MatrixXd mapped (target_size, k);
-    multiply (target.eigenvectors.leftCols (k), c_transpose, mapped);
-    nearestRows (source.eigenvectors.leftCols (k).cast<float> (), mapped.cast<float> (), current, threads);
+    Eigen::MatrixXd mapped (target_size, ks);
+    multiply (target.eigenvectors.leftCols (kt), c_transpose, mapped);
+    nearestRows (source.eigenvectors.leftCols (ks).cast<float> (), mapped.cast<float> (), current, threads);
     if (k == options.k_end)
       break;
     // From now on every source point is matched.

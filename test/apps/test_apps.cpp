@@ -187,11 +187,22 @@ TEST_F (AppsTest, ZoomOutRefinesMatchAndSymmetry)
   result = run (MATCH_APP, synthetic_model_ + "-zoomout -truth " + path ("ab.truth") + " -map " + path ("zo.map") +
                                " " + path ("a.ply") + " " + path ("b.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_EQ (result.output.find ("rectangular"), std::string::npos) << result.output;
   const std::vector<int> refined = readMap (path ("zo.map"));
   ASSERT_EQ (refined.size (), 800u);
   const double plain_error = mean (b, readMap (path ("plain.map")), truth), refined_error = mean (b, refined, truth);
   // Measured: 0.019 -> 0.0058 (1.5 % -> 0.45 % of the diagonal); symmetry (k 10-60) 0.022 -> 0.0081.
   EXPECT_LT (refined_error, 0.7 * plain_error);
+
+  // Two whole figures: -zoomout_partial fits rectangular maps, sized by the bases'
+  // eigenvalues, and still refines.
+  result = run (MATCH_APP, synthetic_model_ + "-zoomout -zoomout_partial -map " + path ("zo_partial.map") + " " +
+                               path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("rectangular maps"), std::string::npos) << result.output;
+  const std::vector<int> refined_partial = readMap (path ("zo_partial.map"));
+  ASSERT_EQ (refined_partial.size (), 800u);
+  EXPECT_LT (mean (b, refined_partial, truth), 0.7 * plain_error);
 
   const std::vector<int> mirror = readMap (path ("a.sym"));
   result = run (SYMMETRY_APP, synthetic_model_ + "-map " + path ("plain.sym") + " " + path ("a.ply"));
@@ -250,6 +261,8 @@ TEST_F (AppsTest, BadInputGivesOneLineAndNonZeroExit)
   expectFailure (MATCH_APP, "-zoomout -zoomout_k1 many " + a + " " + b, "-zoomout_k1 must be a whole number");
   expectFailure (MATCH_APP, "-zoomout -zoomout_k1 800 " + a + " " + b, "fewer than the points");
   expectFailure (MATCH_APP, "-zoomout_k1 50 " + a + " " + b, "-zoomout_k1 needs -zoomout");
+  expectFailure (MATCH_APP, "-zoomout_partial " + a + " " + b, "-zoomout_partial needs -zoomout");
+  expectFailure (SYMMETRY_APP, "-zoomout -zoomout_partial " + a, "unknown option -zoomout_partial");
   expectFailure (SYMMETRY_APP, "-zoomout -zoomout_step 0 " + a, "-zoomout_step must be at least 1");
   expectFailure (SYMMETRY_APP, "-zoomout -zoomout_k0 -3 " + a, "-zoomout_k0");
   expectFailure (SYMMETRY_APP, "-zoomout " + a + " -zoomout_k1", "needs a value");

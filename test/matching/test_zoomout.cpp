@@ -272,3 +272,54 @@ TEST (ZoomOut, BadInputIsRefused)
   EXPECT_NE (std::string::npos, error.find ("target basis"));
   EXPECT_EQ (good, map);
 }
+
+TEST (ZoomOut, PartialMapsAPartToTheWhole)
+{
+  // The whole: the L shape; the part: its cells left of x = 30 (about half its area), as
+  // a mesh of its own with its own vertex order.
+  Cloud whole, part;
+  Triangles whole_triangles, part_triangles;
+  std::vector<std::vector<int>> whole_grid, part_grid;
+  gridShape (60, 36, lShape, whole, whole_triangles, whole_grid);
+  gridShape (
+      60, 36, [] (int x, int y) { return x < 30 && lShape (x, y); }, part, part_triangles, part_grid);
+  std::vector<int> truth (part.size ());
+  for (std::size_t i = 0; i < part.size (); ++i)
+    truth[i] = whole_grid[static_cast<int> (part[i].y)][static_cast<int> (part[i].x)];
+  const LaplacianBasis source = basisOf (part, part_triangles, 100), target = basisOf (whole, whole_triangles, 100);
+  const std::vector<int> start = noisyMap (truth, part, part_grid, static_cast<int> (whole.size ()), 0.2, 0.1, 5);
+
+  std::vector<double> after;
+  for (const bool partial : {false, true}) {
+    ZoomOutOptions options;
+    options.partial = partial;
+    std::vector<int> map = start;
+    std::string error;
+    ASSERT_TRUE (zoomOut (source, target, options, map, error)) << error;
+    after.push_back (meanError (whole, map, truth));
+    std::cout << "half an L shape to the whole, " << (partial ? "rectangular" : "square") << " maps: mean error "
+              << after.back () << " cells\n";
+  }
+  EXPECT_LT (after[1], 0.5);
+  EXPECT_LT (after[1], 0.5 * after[0]);
+}
+
+TEST (ZoomOut, PartialMapsOfShapesOfOneAreaAreSquare)
+{
+  Cloud shape;
+  Triangles triangles;
+  std::vector<std::vector<int>> grid;
+  gridShape (40, 24, lShape, shape, triangles, grid);
+  const LaplacianBasis basis = basisOf (shape, triangles, 40);
+  std::vector<int> identity (shape.size ());
+  std::iota (identity.begin (), identity.end (), 0);
+  const std::vector<int> start = noisyMap (identity, shape, grid, static_cast<int> (shape.size ()), 0.2, 0.1, 3);
+  ZoomOutOptions options;
+  options.k_end = 40;
+  std::vector<int> square = start, rectangular = start;
+  std::string error;
+  ASSERT_TRUE (zoomOut (basis, basis, options, square, error)) << error;
+  options.partial = true;
+  ASSERT_TRUE (zoomOut (basis, basis, options, rectangular, error)) << error;
+  EXPECT_EQ (rectangular, square);
+}

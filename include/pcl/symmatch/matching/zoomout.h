@@ -19,6 +19,16 @@ struct ZoomOutOptions
   int step = 5;
   /** \brief Threads of the nearest-row searches, the n^2 part of each step (0: all cores). */
   int threads = 1;
+  /** \brief One shape is a part of the other, both on one scale: a scan that lacks a limb
+   * or a side. A part's Laplacian eigenvalues grow faster than the whole's (Weyl's law: in
+   * proportion to the inverse of the area), so its first k basis functions stand for fewer
+   * than the whole's first k. Each step of size k then fits a rectangular map: k functions
+   * on the shape whose k-th eigenvalue is the smaller (the whole), and on the other as many
+   * as have eigenvalues up to that one. Measured on FAUST-R's cut bodies it helps, on holed
+   * ones (the extent kept, small parts missing) the square maps are better
+   * (doc/evaluation.md). False (the default): square maps.
+   */
+  bool partial = false;
 };
 
 /** \brief Refines a point-to-point map with ZoomOut (Melzi et al., "ZoomOut: Spectral
@@ -33,6 +43,8 @@ struct ZoomOutOptions
  *    source (with every point matched and an M-orthonormal basis, C = B_X^T M_X B_Y[map]);
  * 2. re-matches every source point: map[i] = the j whose row (B_Y[:, :k] C^T)[j] is nearest
  *    (Euclidean, nearestRows) to B_X[i, :k].
+ *
+ * With options.partial, C is rectangular, k_X x k_Y functions (ZoomOutOptions::partial).
  *
  * Step 2 uses C^T as the inverse of C, exact for the orthogonal maps of isometries; it is the
  * recovery of the paper. The -1 entries only leave rows out of the first fit: on return every
