@@ -24,8 +24,9 @@ constexpr const char* zoomout_usage =
 
 /** \brief The usage lines of -zoomout_partial, for the programs that match two shapes. */
 constexpr const char* zoomout_partial_usage =
-    "  -zoomout_partial   one shape is a part of the other (a cut or holed scan), both on one\n"
-    "                     scale: ZoomOut fits rectangular maps sized by their areas\n";
+    "  -zoomout_partial   one shape is a part of the other (a scan that lacks a side or a limb),\n"
+    "                     both on one scale: ZoomOut fits rectangular maps, sized by the\n"
+    "                     shapes' Laplacian eigenvalues\n";
 
 /** \brief options followed by the options of ZoomOut, for parseArguments (-zoomout itself is a
  * switch).

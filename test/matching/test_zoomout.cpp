@@ -304,7 +304,7 @@ TEST (ZoomOut, PartialMapsAPartToTheWhole)
   EXPECT_LT (after[1], 0.5 * after[0]);
 }
 
-TEST (ZoomOut, PartialMapsOfShapesOfOneAreaAreSquare)
+TEST (ZoomOut, PartialMapsOfAShapeAgainstItselfAreSquare)
 {
   Cloud shape;
   Triangles triangles;
