@@ -275,7 +275,7 @@ TEST (ZoomOut, BadInputIsRefused)
 
 TEST (ZoomOut, PartialMapsAPartToTheWhole)
 {
-  // The whole: the L shape; the part: its cells left of x = 30 (about half its area), as
+  // The whole: the L shape; the part: its cells left of x = 30 (61 % of its area), as
   // a mesh of its own with its own vertex order.
   Cloud whole, part;
   Triangles whole_triangles, part_triangles;
