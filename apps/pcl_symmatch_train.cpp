@@ -49,6 +49,9 @@ printUsage (const char* program)
               "  -gamma F              weight of the second term (default: 1 for sup and nn_nnsym, 0.2 for unsup)\n"
               "  -tau F                soft-map temperature (default 0.3)\n"
               "  -k N                  embedding size (default 20)\n"
+              "  -local_radius F       radius of the first layer's local support, in the frame's units\n"
+              "                        (a body's RMS distance to its centroid is 0.323; default 0: off;\n"
+              "                        with -init of a model without it, the model grows it)\n"
               "  -lr F                 Adam learning rate (default 1e-4)\n"
               "  -schedule S           constant (default, the paper's) or cosine: the rate falls from -lr\n"
               "                        to 0 along a half cosine over -iterations\n"
@@ -88,7 +91,8 @@ printUsage (const char* program)
               "  -checkpoint_every N   iterations between checkpoints (default 100)\n"
               "  -resume               continue the run of the checkpoint\n"
               "  -init FILE            start from this model's weights instead of random ones\n"
-              "                        (fine-tuning; same -k; not with -resume)\n"
+              "                        (fine-tuning; same -k and -local_radius, or a model without local\n"
+              "                        support; not with -resume)\n"
               "  -reference_only       with -init and -frame principal: no training; write the initial\n"
               "                        model with the reference embeddings its frames are chosen by made\n"
               "                        anew from these training shapes, as a run ending there would\n"
@@ -133,6 +137,7 @@ readSettings (int argc, char** argv, Settings& settings)
                                 "-gamma",
                                 "-tau",
                                 "-k",
+                                "-local_radius",
                                 "-lr",
                                 "-schedule",
                                 "-pairs",
@@ -217,7 +222,8 @@ readSettings (int argc, char** argv, Settings& settings)
       !program::readOption (argc, argv, "-partial", 0.0, 1.0, options.augmentation.partial) ||
       !program::readOption (argc, argv, "-uneven", 0.0, options.augmentation.uneven) ||
       !program::readOption (argc, argv, "-turn", 0.0, options.loss.turn_weight) ||
-      !program::readOption (argc, argv, "-turn_margin", 0.0, options.loss.turn_margin))
+      !program::readOption (argc, argv, "-turn_margin", 0.0, options.loss.turn_margin) ||
+      !program::readOption (argc, argv, "-local_radius", 0.0f, 1e6f, settings.config.local_radius))
     return 1;
   int iterations = 10000, comm_rows = 256, validate_every = 250, checkpoint_every = 100, seed = 1;
   if (!program::readOption (argc, argv, "-minutes", 0.0, run.minutes) ||

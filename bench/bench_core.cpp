@@ -13,6 +13,7 @@
 #include <pcl/symmatch/data/synthetic_figure.h>
 #include <pcl/symmatch/embedding_model.h>
 #include <pcl/symmatch/training/training_pair_sampler.h>
+#include <pcl/symmatch/training/training_run.h>
 #include <pcl/symmatch/training/training_shape.h>
 #include <pcl/symmatch/training/training_step.h>
 
@@ -97,6 +98,30 @@ BM_Inference (benchmark::State& state)
   model.getNetwork ().setInferenceChunk (std::size_t (state.range (1)));
   Random random (3);
   const Eigen::MatrixXf cloud = randomCloud (points, random);
+  Eigen::MatrixXf embedding;
+  for (auto _ : state) {
+    if (!model.embed (cloud, embedding, kThreads))
+      state.SkipWithError ("embedding failed");
+    benchmark::DoNotOptimize (embedding.data ());
+  }
+  setRates (state, model.getNetwork ().forwardFlops (std::size_t (points), 1));
+}
+
+/** \brief Inference on a synthetic figure of range (0) points, in the training frame's scale,
+ * without (range (1) = 0) and with local support of radius range (1) / 1000: what the local
+ * support costs on a body's surface, where a ball of radius 0.1 holds about 230 of the 5000 points.
+ */
+void
+BM_InferenceOnFigure (benchmark::State& state)
+{
+  const int points = int (state.range (0));
+  PointNetConfig config;
+  config.local_radius = float (state.range (1)) / 1000.0f;
+  InputNormalization normalization;
+  normalization.target_rms = kTrainingTargetRms;
+  EmbeddingModel model (config, normalization);
+  model.getNetwork ().initialize (3);
+  const Eigen::MatrixXf cloud = SyntheticFigure (FigureProportions (), points, 3).computePoints (FigurePose ());
   Eigen::MatrixXf embedding;
   for (auto _ : state) {
     if (!model.embed (cloud, embedding, kThreads))
@@ -213,6 +238,7 @@ BENCHMARK (BM_Inference)
     ->Args ({100000, 8192})
     ->Unit (benchmark::kMillisecond)
     ->UseRealTime ();
+BENCHMARK (BM_InferenceOnFigure)->Args ({5000, 0})->Args ({5000, 100})->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_DrawBatch)->Unit (benchmark::kMillisecond)->UseRealTime ();
 // Left to itself the library would time one step per repetition; this machine's speed drifts
 // over minutes, so a repetition averages 10 steps, as a training run's figure averages many.

@@ -14,7 +14,7 @@ target_compile_options(pcl_symmatch_kernels PRIVATE -Wall -Wextra $<$<CXX_COMPIL
 # One list per layer, in the order of doc/architecture.md: a layer includes only the ones
 # above it.
 set(SYMMATCH_COMMON_SOURCES common/atomic_file.cpp common/checksum.cpp common/whole_file.cpp)
-set(SYMMATCH_NN_SOURCES nn/layers.cpp nn/soft_map.cpp nn/losses.cpp nn/point_net.cpp nn/principal_frame.cpp
+set(SYMMATCH_NN_SOURCES nn/layers.cpp nn/soft_map.cpp nn/losses.cpp nn/point_net.cpp nn/principal_frame.cpp nn/local_support.cpp
   nn/input_normalization.cpp)
 set(SYMMATCH_MODEL_SOURCES model/embedding_model.cpp model/model_file.cpp model/default_model.cpp)
 set(SYMMATCH_FEATURES_SOURCES features/point_types.cpp features/embedding_estimation.cpp

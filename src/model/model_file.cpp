@@ -25,10 +25,13 @@ static_assert (std::numeric_limits<float>::is_iec559 && sizeof (float) == 4,
 
 constexpr char kMagic[8] = {'S', 'Y', 'M', 'M', 'A', 'T', 'C', 'H'};
 // Version 2 adds the reference embeddings of a PRINCIPAL_FRAME model, version 3 their turned
-// ones too; a model without them is written as version 1, byte for byte as before.
+// ones too; a model without them is written as version 1, byte for byte as before. Version 4,
+// for a network with local support only, adds its radius to the header and always holds both
+// reference sections (empty or not).
 constexpr std::uint32_t kVersion = 1;
 constexpr std::uint32_t kReferenceVersion = 2;
 constexpr std::uint32_t kTurnedReferenceVersion = 3;
+constexpr std::uint32_t kLocalSupportVersion = 4;
 constexpr std::size_t kHeaderSizeOffset = 12;
 // Caps the architecture lists so that a corrupted header cannot describe absurd networks.
 constexpr std::uint32_t kMaxLayers = 64;
@@ -57,6 +60,10 @@ layoutOf (const PointNetConfig& config)
 {
   Layout layout;
   config.forEachLayer ([&] (PointNetConfig::Stage stage, std::uint64_t in, std::uint64_t out) {
+    if (stage == PointNetConfig::Stage::LOCAL) {  // directions only
+      layout.parameters += in * out;
+      return;
+    }
     const bool hidden = stage != PointNetConfig::Stage::OUTPUT;
     layout.parameters += in * out + out + (hidden ? 2 * out : 0);
     layout.buffers += hidden ? 2 * out : 0;
@@ -215,10 +222,14 @@ serializeModel (const EmbeddingModel& model)
   const std::vector<float> reference = rowValues (model.getReference ());
   const std::vector<float> turned = rowValues (model.getTurnedReference ());
   const std::size_t widths = config.point_widths.size () + config.global_widths.size () + config.head_widths.size ();
-  ByteWriter writer (48 + 4 * widths + 28 +
+  const bool local = config.local_radius > 0.0f;
+  ByteWriter writer (52 + 4 * widths + 28 +
                      4 * (parameters.size () + buffers.size () + reference.size () + turned.size ()));
   writer.raw (kMagic, sizeof kMagic);
-  writer.u32 (reference.empty () ? kVersion : turned.empty () ? kReferenceVersion : kTurnedReferenceVersion);
+  writer.u32 (local                ? kLocalSupportVersion
+              : reference.empty () ? kVersion
+              : turned.empty ()    ? kReferenceVersion
+                                   : kTurnedReferenceVersion);
   writer.u32 (0);  // header size, patched once the header is written
   for (const auto* list : widthLists (config)) {
     writer.u32 (static_cast<std::uint32_t> (list->size ()));
@@ -228,6 +239,8 @@ serializeModel (const EmbeddingModel& model)
   writer.u32 (static_cast<std::uint32_t> (config.embedding_size));
   writer.u32 (static_cast<std::uint32_t> (model.getNormalization ().mode));
   writer.f32 (model.getNormalization ().target_rms);
+  if (local)
+    writer.f32 (config.local_radius);
   writer.patchU32 (kHeaderSizeOffset, static_cast<std::uint32_t> (writer.bytes ().size ()));
   writer.u64 (parameters.size ());
   for (float value : parameters)
@@ -236,7 +249,7 @@ serializeModel (const EmbeddingModel& model)
   for (float value : buffers)
     writer.f32 (value);
   for (const std::vector<float>* section : {&reference, &turned})
-    if (!section->empty ()) {
+    if (local || !section->empty ()) {
       writer.u64 (section->size ());
       for (float value : *section)
         writer.f32 (value);
@@ -261,16 +274,16 @@ deserializeModel (const std::string& bytes, std::string& error)
   std::uint32_t version, header_size;
   if (!reader.skip (sizeof kMagic, "magic") || !reader.u32 (version, "format version"))
     return nullptr;
-  if (version < kVersion || version > kTurnedReferenceVersion) {
+  if (version < kVersion || version > kLocalSupportVersion) {
     error = "model format version " + std::to_string (version) + ", this build reads " + std::to_string (kVersion) +
-            " to " + std::to_string (kTurnedReferenceVersion);
+            " to " + std::to_string (kLocalSupportVersion);
     return nullptr;
   }
 
   // Walk the structure to find the checksum; every count is checked against the bytes left
   // before anything is allocated.
   std::array<std::vector<std::uint32_t>, 3> raw_widths;
-  std::uint32_t embedding_size, mode, rms_bits;
+  std::uint32_t embedding_size, mode, rms_bits, radius_bits = 0;
   if (!reader.u32 (header_size, "header size"))
     return nullptr;
   for (std::size_t l = 0; l < raw_widths.size (); ++l)
@@ -279,11 +292,13 @@ deserializeModel (const std::string& bytes, std::string& error)
   if (!reader.u32 (embedding_size, "embedding size") || !reader.u32 (mode, "normalisation mode") ||
       !reader.u32 (rms_bits, "normalisation scale"))
     return nullptr;
+  if (version >= kLocalSupportVersion && !reader.u32 (radius_bits, "local radius"))
+    return nullptr;
   const std::size_t header_end = reader.position ();
   std::uint64_t counts[4] = {0, 0, 0, 0};
   std::size_t offsets[4] = {0, 0, 0, 0};
   const char* count_names[4] = {"parameter", "buffer", "reference value", "turned reference value"};
-  const int sections = int (version) + 1;
+  const int sections = version >= kLocalSupportVersion ? 4 : int (version) + 1;
   for (int s = 0; s < sections; ++s) {
     if (!reader.u64 (counts[s], (std::string (count_names[s]) + " count").c_str ()))
       return nullptr;
@@ -327,6 +342,11 @@ deserializeModel (const std::string& bytes, std::string& error)
   }
   if (!toWidth (embedding_size, "embedding size", config.embedding_size, error))
     return nullptr;
+  std::memcpy (&config.local_radius, &radius_bits, sizeof radius_bits);
+  if (version >= kLocalSupportVersion && !(config.local_radius > 0.0f)) {
+    error = "a version 4 model file whose local radius is not positive";
+    return nullptr;
+  }
   InputNormalization normalization;
   normalization.mode = static_cast<InputNormalization::Mode> (mode);
   std::memcpy (&normalization.target_rms, &rms_bits, sizeof rms_bits);
@@ -334,7 +354,8 @@ deserializeModel (const std::string& bytes, std::string& error)
   std::vector<float> buffers = decodeFloats (bytes, offsets[1], counts[1]);
   const std::vector<float> reference = decodeFloats (bytes, offsets[2], counts[2]);
   const std::vector<float> turned = decodeFloats (bytes, offsets[3], counts[3]);
-  if ((version >= kReferenceVersion && reference.empty ()) || (version == kTurnedReferenceVersion && turned.empty ())) {
+  if (((version == kReferenceVersion || version == kTurnedReferenceVersion) && reference.empty ()) ||
+      (version == kTurnedReferenceVersion && turned.empty ())) {
     error = "a version " + std::to_string (version) + " model file without " +
             (reference.empty () ? "reference" : "turned reference") + " embeddings";
     return nullptr;

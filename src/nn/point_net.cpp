@@ -27,6 +27,10 @@ PointNetConfig::isValid (std::string& reason) const
     reason = "embedding size " + std::to_string (embedding_size) + " is outside [1, 65536]";
     return false;
   }
+  if (!(local_radius >= 0.0f && local_radius <= 1e6f)) {
+    reason = "local radius " + std::to_string (local_radius) + " is not in [0, 1e6]";
+    return false;
+  }
   return check (point_widths, "per-point") && check (global_widths, "global") && check (head_widths, "head");
 }
 
@@ -34,7 +38,8 @@ bool
 PointNetConfig::operator== (const PointNetConfig& other) const
 {
   return point_widths == other.point_widths && global_widths == other.global_widths &&
-         head_widths == other.head_widths && embedding_size == other.embedding_size;
+         head_widths == other.head_widths && embedding_size == other.embedding_size &&
+         local_radius == other.local_radius;
 }
 
 template class PointNet<float>;

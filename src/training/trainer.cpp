@@ -232,16 +232,22 @@ Trainer::setInitialModel (const EmbeddingModel& model, std::string& error)
     error = "the initial model is set before the first iteration";
     return false;
   }
-  if (model.getNetwork ().getConfig () != model_.getNetwork ().getConfig ()) {
-    error = "the initial model's network (embedding size " + std::to_string (model.getEmbeddingSize ()) +
-            ") differs from this run's (embedding size " + std::to_string (model_.getEmbeddingSize ()) + ")";
-    return false;
-  }
   if (!(model.getNormalization () == model_.getNormalization ())) {
     error = "the initial model normalises its input otherwise than this run";
     return false;
   }
-  copyWeights (model, model_);
+  // A model without local support grows it: its function, and directions a hundredth of
+  // their initial size, large enough for their gradients to pick neighbours apart.
+  constexpr float kGrownLocalScale = 0.01f;
+  if (model.getNetwork ().getConfig () == model_.getNetwork ().getConfig ())
+    copyWeights (model, model_);
+  else if (!model_.getNetwork ().growFrom (model.getNetwork (), kGrownLocalScale)) {
+    error = "the initial model's network (embedding size " + std::to_string (model.getEmbeddingSize ()) +
+            ", local radius " + formatNumber (model.getNetwork ().getConfig ().local_radius) +
+            ") differs from this run's (embedding size " + std::to_string (model_.getEmbeddingSize ()) +
+            ", local radius " + formatNumber (model_.getNetwork ().getConfig ().local_radius) + ")";
+    return false;
+  }
   reference_current_ = false;
   return true;
 }

@@ -339,26 +339,11 @@ TEST_F (BadInputSweep, WrongFlagValues)
          {"-pairs", "-threads", "-normal_radius", "-fpfh_radius", "-shot_radius", "-noise_seed", "-max_distance"})
       expectRefused (EVAL_APP,
                      flag + " '" + value + "'" + folder + "-method trivial,fpfh,shot -csv " + output ("e.csv"), flag);
-    for (const std::string flag : {"-lr",
-                                   "-gamma",
-                                   "-tau",
-                                   "-k",
-                                   "-pairs",
-                                   "-points",
-                                   "-iterations",
-                                   "-minutes",
-                                   "-comm_rows",
-                                   "-noise",
-                                   "-outliers",
-                                   "-scale",
-                                   "-rotation",
-                                   "-mirror",
-                                   "-partial",
-                                   "-validate_every",
-                                   "-checkpoint_every",
-                                   "-seed",
-                                   "-threads",
-                                   "-memory_limit"})
+    for (const std::string flag :
+         {"-lr",     "-gamma",      "-tau",         "-k",         "-local_radius",   "-pairs",
+          "-points", "-iterations", "-minutes",     "-comm_rows", "-noise",          "-outliers",
+          "-scale",  "-rotation",   "-mirror",      "-partial",   "-validate_every", "-checkpoint_every",
+          "-seed",   "-threads",    "-memory_limit"})
       expectRefused (TRAIN_APP, flag + " '" + value + "'" + folder + output ("t.model"), flag);
   }
   // Words where a word is wanted, but not one of the right ones.

@@ -279,6 +279,12 @@ TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
   expectFailure (folder + "-iterations 2 -resume -init " + path ("f.model") + " " + path ("b.model"),
                  "give one of them");
   expectFailure (folder + "-k 4 -init " + path ("b.model") + " " + path ("d.model"), "embedding size 20");
+  // A model without local support grows it; one with another radius is another network.
+  ASSERT_EQ (run (folder + "-iterations 1 -local_radius 0.5 -init " + path ("b.model") + " " + path ("g.model")).status,
+             0);
+  expectFailure (folder + "-local_radius 0.25 -init " + path ("g.model") + " " + path ("d.model"),
+                 "local radius 0.5) differs from this run's (embedding size 20, local radius 0.25)");
+  expectFailure (folder + "-local_radius -1 " + path ("d.model"), "-local_radius");
   expectFailure (folder + "-init " + path ("none.model") + " " + path ("d.model"), "none.model");
   expectFailure (folder + "-objective supervised " + path ("d.model"), "unknown objective 'supervised'");
   expectFailure (folder + "-nn_loss centroid " + path ("d.model"), "unknown nn_loss 'centroid'");

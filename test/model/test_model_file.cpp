@@ -308,10 +308,10 @@ TEST_F (ModelFileTest, WrongMagicIsRejected)
 TEST_F (ModelFileTest, NewerVersionIsRejected)
 {
   std::string bytes = bytes_;
-  putU32 (bytes, kVersionAt, 4);
+  putU32 (bytes, kVersionAt, 5);
   fixChecksum (bytes);
   const std::string error = rejection (bytes);
-  EXPECT_NE (std::string::npos, error.find ("model format version 4, this build reads 1 to 3")) << error;
+  EXPECT_NE (std::string::npos, error.find ("model format version 5, this build reads 1 to 4")) << error;
 }
 
 namespace {
@@ -437,6 +437,52 @@ TEST_F (ModelFileTest, TurnedReferenceFollowsTheReferenceInVersionThree)
   std::string empty = bytes.substr (0, turned_at) + std::string (8, '\0') + std::string (4, '\0');
   fixChecksum (empty);
   EXPECT_NE (std::string::npos, rejection (empty).find ("a version 3 model file without turned reference embeddings"));
+}
+
+TEST_F (ModelFileTest, ALocalSupportModelIsVersionFourWithItsRadius)
+{
+  PointNetConfig config = model_->getNetwork ().getConfig ();
+  config.local_radius = 0.25f;
+  for (const bool principal : {false, true}) {
+    EmbeddingModel::Ptr model = std::make_shared<EmbeddingModel> (config, model_->getNormalization ());
+    model->getNetwork ().initialize (43);
+    if (principal) {
+      const EmbeddingModel::Ptr with_reference = principalFrameModel (*model_, 3);
+      model->setNormalization (with_reference->getNormalization ());
+      model->setReference (with_reference->getReference ());
+    }
+    const std::string bytes = serializeModel (*model);
+    EXPECT_EQ (getU32 (bytes, kVersionAt), 4u);
+    // The radius ends the header; both reference sections follow the buffers, empty or not.
+    EXPECT_EQ (getU32 (bytes, kHeaderSizeAt), kParameterCountAt + 4);
+    float radius;
+    const std::uint32_t bits = getU32 (bytes, kParameterCountAt);
+    std::memcpy (&radius, &bits, sizeof radius);
+    EXPECT_EQ (radius, 0.25f);
+    const std::size_t parameters = model->getNetwork ().getParameters ().size ();
+    EXPECT_EQ (parameters, parameters_ + 3 * 8);  // the first layer's 8 directions
+    const std::size_t reference_at =
+        kParametersAt + 4 + 4 * parameters + 8 + 4 * model_->getNetwork ().getBuffers ().size ();
+    const std::size_t reference_values = principal ? 12 : 0;
+    EXPECT_EQ (getU64 (bytes, reference_at), reference_values);
+    EXPECT_EQ (getU64 (bytes, reference_at + 8 + 4 * reference_values), 0u);
+    EXPECT_EQ (bytes.size (), reference_at + 8 + 4 * reference_values + 8 + 4);
+    std::string error;
+    const EmbeddingModel::Ptr loaded = deserializeModel (bytes, error);
+    ASSERT_NE (nullptr, loaded) << error;
+    expectSameModel (*model, *loaded);
+    EXPECT_EQ (serializeModel (*loaded), bytes);
+    for (std::size_t size = 1; size < bytes.size (); ++size)
+      EXPECT_NE (std::string::npos, rejection (bytes.substr (0, size)).find ("truncated")) << "at " << size;
+
+    // A radius that is not positive, or not a number, describes no network with local support.
+    for (const float bad : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN ()}) {
+      std::string edited = bytes;
+      putF32 (edited, kParameterCountAt, bad);
+      fixChecksum (edited);
+      EXPECT_NE (std::string::npos, rejection (edited).find ("local radius")) << bad;
+    }
+  }
 }
 
 TEST_F (ModelFileTest, ChecksumMismatchIsReported)

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 using namespace pcl::symmatch;
@@ -102,25 +103,30 @@ TEST (PointNet, ParameterLayoutAndInitialisation)
 
 TEST (PointNet, ParameterGradientsMatchFiniteDifferences)
 {
-  PointNet<double> net (smallConfig ());
-  net.initialize (3);
-  Random random (11);
-  const std::vector<int> offsets{0, 9, 16, 24};
-  const MatrixT<double> points = randomMatrix<MatrixT<double>> (24, 3, random);
-  const MatrixT<double> weights = randomMatrix<MatrixT<double>> (24, 4, random);
-  typename PointNet<double>::Tape tape;
-  ASSERT_TRUE (net.forward (points, offsets, tape));
-  net.zeroGradients ();
-  MatrixT<double> d_points;
-  net.backward (tape, weights, &d_points);
-  const std::vector<double> analytic = net.getGradients ();
-  expectGradientMatches (
-      net.getParameters ().data (), net.getParameters ().size (),
-      [&] { return projectedLoss (net, points, offsets, weights); }, analytic.data ());
+  // Without and with local support (a radius that gives each point about 9 neighbours).
+  for (const float radius : {0.0f, 0.9f}) {
+    PointNetConfig config = smallConfig ();
+    config.local_radius = radius;
+    PointNet<double> net (config);
+    net.initialize (3);
+    Random random (11);
+    const std::vector<int> offsets{0, 9, 16, 24};
+    const MatrixT<double> points = randomMatrix<MatrixT<double>> (24, 3, random);
+    const MatrixT<double> weights = randomMatrix<MatrixT<double>> (24, 4, random);
+    typename PointNet<double>::Tape tape;
+    ASSERT_TRUE (net.forward (points, offsets, tape));
+    net.zeroGradients ();
+    MatrixT<double> d_points;
+    net.backward (tape, weights, &d_points);
+    const std::vector<double> analytic = net.getGradients ();
+    expectGradientMatches (
+        net.getParameters ().data (), net.getParameters ().size (),
+        [&] { return projectedLoss (net, points, offsets, weights); }, analytic.data ());
 
-  MatrixT<double> x = points;
-  expectGradientMatches (
-      x.data (), x.size (), [&] { return projectedLoss (net, x, offsets, weights); }, d_points.data ());
+    MatrixT<double> x = points;
+    expectGradientMatches (
+        x.data (), x.size (), [&] { return projectedLoss (net, x, offsets, weights); }, d_points.data ());
+  }
 }
 
 TEST (PointNet, NetworkWithoutGlobalLayers)
@@ -148,49 +154,101 @@ TEST (PointNet, InferenceMatchesTrainingWithTheSameStatistics)
   // With the running statistics set to one batch's (biased) statistics, inference on each
   // cloud alone must reproduce that cloud's rows of the training pass: the two modes share
   // one implementation and differ only in where the statistics come from.
-  PointNet<double> net (smallConfig ());
-  net.initialize (9);
-  Random random (13);
-  const std::vector<int> offsets{0, 8, 20};
-  const MatrixT<double> points = randomMatrix<MatrixT<double>> (20, 3, random);
-  typename PointNet<double>::Tape tape;
-  useBatchStatistics (net, points, offsets, tape);
-  for (int b = 0; b < 2; ++b) {
-    MatrixT<double> embedding;
-    ASSERT_TRUE (net.embed (points.middleRows (offsets[b], offsets[b + 1] - offsets[b]), embedding));
-    EXPECT_LT ((embedding - tape.embedding.middleRows (offsets[b], offsets[b + 1] - offsets[b])).norm (), 1e-12);
+  for (const float radius : {0.0f, 0.9f}) {
+    PointNetConfig config = smallConfig ();
+    config.local_radius = radius;
+    PointNet<double> net (config);
+    net.initialize (9);
+    Random random (13);
+    const std::vector<int> offsets{0, 8, 20};
+    const MatrixT<double> points = randomMatrix<MatrixT<double>> (20, 3, random);
+    typename PointNet<double>::Tape tape;
+    useBatchStatistics (net, points, offsets, tape);
+    for (int b = 0; b < 2; ++b) {
+      MatrixT<double> embedding;
+      ASSERT_TRUE (net.embed (points.middleRows (offsets[b], offsets[b + 1] - offsets[b]), embedding));
+      EXPECT_LT ((embedding - tape.embedding.middleRows (offsets[b], offsets[b + 1] - offsets[b])).norm (), 1e-12)
+          << radius;
+    }
   }
 }
 
 TEST (PointNet, ChunkedInferenceEqualsWholeCloudInference)
 {
-  for (const bool with_global : {true, false}) {
-    PointNetConfig config = smallConfig ();
-    if (!with_global)
-      config.global_widths.clear ();
-    PointNet<double> net (config);
-    net.initialize (21);
-    Random random (22);
-    const MatrixT<double> points = randomMatrix<MatrixT<double>> (53, 3, random);
-    typename PointNet<double>::Tape tape;
-    useBatchStatistics (net, points, {0, 20, 53}, tape);
-    MatrixT<double> whole;
-    ASSERT_EQ (net.getInferenceChunk (), std::size_t (1) << 15);
-    ASSERT_TRUE (net.embed (points, whole, 2));
-    ASSERT_GT ((whole.rowwise () - whole.row (0)).cwiseAbs ().maxCoeff (), 1e-3) << "every point embeds alike";
-    for (const std::size_t chunk : {1, 7, 52, 53}) {
-      net.setInferenceChunk (chunk);
-      MatrixT<double> chunked;
-      ASSERT_TRUE (net.embed (points, chunked, 2));
-      ASSERT_EQ (chunked.rows (), 53);
-      EXPECT_LT ((chunked - whole).cwiseAbs ().maxCoeff (), 1e-12) << "chunk " << chunk << ", global " << with_global;
+  // A chunk's local support is of neighbourhoods in the whole cloud, across chunks.
+  for (const bool with_global : {true, false})
+    for (const float radius : {0.0f, 0.7f}) {
+      PointNetConfig config = smallConfig ();
+      config.local_radius = radius;
+      if (!with_global)
+        config.global_widths.clear ();
+      PointNet<double> net (config);
+      net.initialize (21);
+      Random random (22);
+      const MatrixT<double> points = randomMatrix<MatrixT<double>> (53, 3, random);
+      typename PointNet<double>::Tape tape;
+      useBatchStatistics (net, points, {0, 20, 53}, tape);
+      MatrixT<double> whole;
+      ASSERT_EQ (net.getInferenceChunk (), std::size_t (1) << 15);
+      ASSERT_TRUE (net.embed (points, whole, 2));
+      ASSERT_GT ((whole.rowwise () - whole.row (0)).cwiseAbs ().maxCoeff (), 1e-3) << "every point embeds alike";
+      for (const std::size_t chunk : {1, 7, 52, 53}) {
+        net.setInferenceChunk (chunk);
+        MatrixT<double> chunked;
+        ASSERT_TRUE (net.embed (points, chunked, 2));
+        ASSERT_EQ (chunked.rows (), 53);
+        EXPECT_LT ((chunked - whole).cwiseAbs ().maxCoeff (), 1e-12)
+            << "chunk " << chunk << ", global " << with_global << ", radius " << radius;
+      }
+      // The pooling spans the chunks: a chunk embedded on its own sees another global feature.
+      net.setInferenceChunk (std::size_t (1) << 15);
+      MatrixT<double> alone;
+      ASSERT_TRUE (net.embed (points.topRows (7), alone, 2));
+      EXPECT_GT ((alone - whole.topRows (7)).cwiseAbs ().maxCoeff (), 1e-6);
     }
-    // The pooling spans the chunks: a chunk embedded on its own sees another global feature.
-    net.setInferenceChunk (std::size_t (1) << 15);
-    MatrixT<double> alone;
-    ASSERT_TRUE (net.embed (points.topRows (7), alone, 2));
-    EXPECT_GT ((alone - whole.topRows (7)).cwiseAbs ().maxCoeff (), 1e-6);
-  }
+}
+
+TEST (PointNet, GrowsLocalSupportFromANetworkWithout)
+{
+  PointNet<double> plain (smallConfig ());
+  plain.initialize (31);
+  Random random (32);
+  const MatrixT<double> points = randomMatrix<MatrixT<double>> (30, 3, random);
+  typename PointNet<double>::Tape tape;
+  useBatchStatistics (plain, points, {0, 12, 30}, tape);
+  MatrixT<double> before;
+  ASSERT_TRUE (plain.embed (points, before));
+
+  PointNetConfig config = smallConfig ();
+  config.local_radius = 0.7f;
+  PointNet<double> grown (config);
+  grown.initialize (33);
+  const std::vector<double> directions (grown.getParameters ().begin () + plain.getParameters ().size (),
+                                        grown.getParameters ().end ());
+  ASSERT_EQ (directions.size (), std::size_t (3 * 6));
+  // At scale 0 every support is 0: the same function; at a small scale, nearly it.
+  ASSERT_TRUE (grown.growFrom (plain, 0.0));
+  MatrixT<double> after;
+  ASSERT_TRUE (grown.embed (points, after));
+  EXPECT_LT ((after - before).cwiseAbs ().maxCoeff (), 1e-15);
+  grown.initialize (33);
+  ASSERT_TRUE (grown.growFrom (plain, 0.01));
+  EXPECT_TRUE (
+      std::equal (plain.getParameters ().begin (), plain.getParameters ().end (), grown.getParameters ().begin ()));
+  EXPECT_EQ (grown.getBuffers (), plain.getBuffers ());
+  for (std::size_t i = 0; i < directions.size (); ++i)
+    EXPECT_EQ (grown.getParameters ()[plain.getParameters ().size () + i], 0.01 * directions[i]);
+  ASSERT_TRUE (grown.embed (points, after));
+  const double change = (after - before).cwiseAbs ().maxCoeff ();
+  EXPECT_GT (change, 0.0);
+  EXPECT_LT (change, 0.05);
+
+  // Only a network without local support, and otherwise the same, can grow one.
+  PointNetConfig other = smallConfig ();
+  other.embedding_size = 5;
+  EXPECT_FALSE (grown.growFrom (PointNet<double> (other), 0.01));
+  EXPECT_FALSE (grown.growFrom (grown, 0.01));
+  EXPECT_FALSE (plain.growFrom (plain, 0.01));
 }
 
 TEST (PointNet, BatchInferenceEqualsCloudByCloudInference)

@@ -13,6 +13,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -344,6 +345,20 @@ TEST_F (TrainerTest, AnInitialModelIsWhereTheRunStarts)
   EXPECT_FALSE (narrow.setInitialModel (donor->getModel (), error));
   EXPECT_NE (error.find ("embedding size 8"), std::string::npos) << error;
   EXPECT_EQ (narrow.getModel ().getNetwork ().getParameters (), before);
+  // A run with local support grows it from a model without; another radius is refused.
+  PointNetConfig local = test::smallNetwork ();
+  local.local_radius = 0.5f;
+  Trainer grown (options_, local, InputNormalization ());
+  ASSERT_TRUE (grown.setInitialModel (donor->getModel (), error)) << error;
+  const std::vector<float>& grown_parameters = grown.getModel ().getNetwork ().getParameters ();
+  ASSERT_EQ (grown_parameters.size (), trained_network.getParameters ().size () + 3 * local.point_widths.front ());
+  EXPECT_TRUE (std::equal (trained_network.getParameters ().begin (), trained_network.getParameters ().end (),
+                           grown_parameters.begin ()));
+  EXPECT_EQ (grown.getModel ().getNetwork ().getBuffers (), trained_network.getBuffers ());
+  local.local_radius = 0.25f;
+  Trainer other_radius (options_, local, InputNormalization ());
+  EXPECT_FALSE (other_radius.setInitialModel (grown.getModel (), error));
+  EXPECT_NE (error.find ("local radius 0.5"), std::string::npos) << error;
   InputNormalization scaled;
   scaled.target_rms = 0.5f;
   Trainer rescaled (options_, test::smallNetwork (), scaled);

@@ -2,6 +2,7 @@
 
 #include "common/random.h"
 #include "nn/impl/layers.hpp"
+#include "nn/impl/local_support.hpp"
 #include <pcl/symmatch/nn/point_net.h>
 
 #include <pcl/console/print.h>
@@ -41,19 +42,22 @@ PointNet<Scalar>::PointNet (const PointNetConfig& config) : config_ (config)
     return slots;
   };
   config_.forEachLayer ([&] (PointNetConfig::Stage stage, std::uint64_t in, std::uint64_t out) {
-    const LayerSlots slots = add_layer (int (in), int (out), stage != PointNetConfig::Stage::OUTPUT);
     switch (stage) {
     case PointNetConfig::Stage::POINT:
-      point_slots_.push_back (slots);
+      point_slots_.push_back (add_layer (int (in), int (out), true));
       break;
     case PointNetConfig::Stage::GLOBAL:
-      global_slots_.push_back (slots);
+      global_slots_.push_back (add_layer (int (in), int (out), true));
       break;
     case PointNetConfig::Stage::HEAD:
-      head_slots_.push_back (slots);
+      head_slots_.push_back (add_layer (int (in), int (out), true));
       break;
     case PointNetConfig::Stage::OUTPUT:
-      output_slots_ = slots;
+      output_slots_ = add_layer (int (in), int (out), false);
+      break;
+    case PointNetConfig::Stage::LOCAL:
+      local_weight_ = params;
+      params += std::size_t (in * out);
       break;
     }
   });
@@ -89,7 +93,29 @@ PointNet<Scalar>::initialize (std::uint64_t seed)
   for (const auto& slots : head_slots_)
     init_layer (slots, true);
   init_layer (output_slots_, false);
+  if (config_.local_radius > 0.0f) {
+    // Directions drawn as the first layer's weights, which see the same coordinates.
+    const double bound = 1.0 / std::sqrt (3.0);
+    for (std::size_t i = 0; i < std::size_t (3) * point_slots_.front ().out; ++i)
+      parameters_[local_weight_ + i] = Scalar (random.uniform (-bound, bound));
+  }
   zeroGradients ();
+}
+
+template <typename Scalar>
+bool
+PointNet<Scalar>::growFrom (const PointNet<Scalar>& other, Scalar local_scale)
+{
+  PointNetConfig without = config_;
+  without.local_radius = 0.0f;
+  if (config_.local_radius <= 0.0f || other.config_ != without)
+    return false;
+  std::copy (other.parameters_.begin (), other.parameters_.end (), parameters_.begin ());
+  buffers_ = other.buffers_;
+  for (std::size_t i = local_weight_; i < parameters_.size (); ++i)
+    parameters_[i] *= local_scale;
+  zeroGradients ();
+  return true;
 }
 
 template <typename Scalar>
@@ -209,21 +235,24 @@ PointNet<Scalar>::embed (const Matrix& points, const std::vector<int>& offsets, 
   // then compute them again, chunk by chunk, for the head. Memory is then chunk x the widest
   // layer instead of points x it, for the per-point MLP run twice (a sixth more work with
   // the default widths).
-  Matrix ping, pong, part, pooled;
-  const auto chunkPoints = [&] (Eigen::Index begin) {
-    return Matrix (points.middleRows (begin, std::min (chunk, n - begin)));
+  // The local support is of the whole cloud's neighbourhoods, found once.
+  Matrix ping, pong, part, pooled, support;
+  localTerm (points, offsets, nullptr, support, threads);
+  const auto chunkRows = [&] (const Matrix& rows, Eigen::Index begin) {
+    return rows.size () == 0 ? Matrix () : Matrix (rows.middleRows (begin, std::min (chunk, n - begin)));
   };
   for (Eigen::Index begin = 0; begin < n; begin += chunk) {
-    const Matrix chunk_points = chunkPoints (begin);
-    const Matrix chunk_max = pointLayers (chunk_points, nullptr, ping, pong, threads).colwise ().maxCoeff ();
+    const Matrix chunk_points = chunkRows (points, begin);
+    const Matrix chunk_max =
+        pointLayers (chunk_points, chunkRows (support, begin), nullptr, ping, pong, threads).colwise ().maxCoeff ();
     pooled = begin == 0 ? chunk_max : Matrix (pooled.cwiseMax (chunk_max));
   }
   Matrix head_global;
   globalLayers (pooled, nullptr, head_global, threads);
   embedding.resize (n, config_.embedding_size);
   for (Eigen::Index begin = 0; begin < n; begin += chunk) {
-    const Matrix chunk_points = chunkPoints (begin);
-    const Matrix& features = pointLayers (chunk_points, nullptr, ping, pong, threads);
+    const Matrix chunk_points = chunkRows (points, begin);
+    const Matrix& features = pointLayers (chunk_points, chunkRows (support, begin), nullptr, ping, pong, threads);
     headLayers (features, {0, int (chunk_points.rows ())}, head_global, nullptr, ping, pong, part, threads);
     embedding.middleRows (begin, chunk_points.rows ()) = part;
   }
@@ -272,14 +301,32 @@ PointNet<Scalar>::activate (const LayerSlots& s, Matrix& z, BatchNormCache<Scala
 }
 
 template <typename Scalar>
+void
+PointNet<Scalar>::localTerm (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& support,
+                             int threads) const
+{
+  if (config_.local_radius <= 0.0f) {
+    support.resize (0, 0);
+    return;
+  }
+  const Eigen::Map<const RowMatrixT<Scalar>> directions (parameters_.data () + local_weight_, point_slots_.front ().out,
+                                                         3);
+  localSupport (points, offsets, Scalar (config_.local_radius), directions, support,
+                tape ? &tape->local_argmax : nullptr, threads);
+}
+
+template <typename Scalar>
 const typename PointNet<Scalar>::Matrix&
-PointNet<Scalar>::pointLayers (const Matrix& points, Tape* tape, Matrix& ping, Matrix& pong, int threads) const
+PointNet<Scalar>::pointLayers (const Matrix& points, const Matrix& support, Tape* tape, Matrix& ping, Matrix& pong,
+                               int threads) const
 {
   const Matrix* x = &points;
   for (std::size_t l = 0; l < point_slots_.size (); ++l) {
     BatchNormCache<Scalar>* c = tape ? &tape->point_layers[l] : nullptr;
     Matrix& z = layerOutput (x, c, ping, pong);
     linearForward (*x, linear (point_slots_[l]), z, threads, false);
+    if (l == 0 && config_.local_radius > 0.0f)
+      z += support;
     x = activate (point_slots_[l], z, c, threads);
   }
   return *x;
@@ -345,8 +392,9 @@ PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Ta
   }
   // Inference alternates between two buffers; training writes every layer into the tape
   // (whose matrices keep their memory from one step to the next).
-  Matrix ping, pong;
-  const Matrix& features = pointLayers (points, tape, ping, pong, threads);  // pooled, and seen by the head
+  Matrix ping, pong, support;
+  localTerm (points, offsets, tape, support, threads);
+  const Matrix& features = pointLayers (points, support, tape, ping, pong, threads);  // pooled, and seen by the head
   const Eigen::Index local_width = features.cols ();
   Matrix pooled (clouds, local_width);
   Eigen::MatrixXi argmax (clouds, local_width);
@@ -436,8 +484,15 @@ PointNet<Scalar>::backward (Tape& tape, const Matrix& d_embedding, Matrix* d_poi
       Matrix& input = tape.point_layers[l - 1].activation;
       linearBackward (input, dz, linear (point_slots_[l]), grad, &input, threads_, false);
     }
-    else
+    else {
       linearBackward (tape.points, dz, linear (point_slots_[l]), grad, d_points, threads_, false);
+      if (config_.local_radius > 0.0f) {
+        const int width = point_slots_.front ().out;
+        const Eigen::Map<const RowMatrixT<Scalar>> directions (parameters_.data () + local_weight_, width, 3);
+        Eigen::Map<RowMatrixT<Scalar>> d_directions (gradients_.data () + local_weight_, width, 3);
+        localSupportBackward (tape.points, tape.local_argmax, directions, dz, d_directions, d_points, threads_);
+      }
+    }
   }
 }
 

@@ -20,7 +20,9 @@ namespace symmatch {
  * Per-point MLP (3 -> point_widths), max-pool over the points of each cloud, global MLP
  * (-> global_widths), the global vector concatenated to every point's last per-point
  * feature, per-point head (-> head_widths), a last linear layer to embedding_size and
- * per-point L2 normalisation. Every hidden layer is linear + batch norm + ReLU.
+ * per-point L2 normalisation. Every hidden layer is linear + batch norm + ReLU. With a
+ * local radius, the first layer adds to each point's linear term the local support of its
+ * neighbourhood within that radius (localSupport), in its own directions.
  * \ingroup symmatch
  */
 struct PointNetConfig
@@ -29,9 +31,14 @@ struct PointNetConfig
   std::vector<int> global_widths{256, 256};
   std::vector<int> head_widths{512, 256, 256};
   int embedding_size = 20;
+  /** \brief Radius of the first layer's local support in the network's coordinates (those
+   * of the input normalisation); 0: no local support.
+   */
+  float local_radius = 0.0f;
 
-  /** \brief True when every width is in [1, 65536] and neither the per-point MLP nor the
-   * head is empty (the global MLP may be); else fills reason with a one-line explanation.
+  /** \brief True when every width is in [1, 65536], neither the per-point MLP nor the head
+   * is empty (the global MLP may be) and the local radius is finite and in [0, 1e6]; else
+   * fills reason with a one-line explanation.
    */
   bool
   isValid (std::string& reason) const;
@@ -42,12 +49,14 @@ struct PointNetConfig
     POINT,   //!< the per-point MLP
     GLOBAL,  //!< the global MLP, after the max-pool
     HEAD,    //!< the per-point head
-    OUTPUT   //!< the last linear layer, without batch norm
+    OUTPUT,  //!< the last linear layer, without batch norm
+    LOCAL    //!< the first layer's local support directions: a weight without bias
   };
 
   /** \brief Calls visit (stage, in, out) for every layer in the order of the parameter
    * layout, with its input and output widths: the one walk of the architecture, for the
-   * network's slots and for the counts a model file must hold.
+   * network's slots and for the counts a model file must hold. The local support comes
+   * last, so that a network without it has the same layout as the first part of one with it.
    */
   template <typename Visit>
   void
@@ -69,6 +78,8 @@ struct PointNetConfig
       in = std::uint64_t (width);
     }
     visit (Stage::OUTPUT, in, std::uint64_t (embedding_size));
+    if (local_radius > 0.0f)
+      visit (Stage::LOCAL, 3, std::uint64_t (point_widths.front ()));
   }
 
   bool
@@ -104,6 +115,7 @@ public:
   {
     std::vector<int> offsets;
     Matrix points;
+    Eigen::MatrixXi local_argmax;  // points x first width: the neighbour that won each local support
     std::vector<BatchNormCache<Scalar>> point_layers, global_layers, head_layers;
     Eigen::MatrixXi argmax;  // clouds x last point width: the point that won the max-pool
     Matrix pooled;           // clouds x last point width
@@ -120,10 +132,20 @@ public:
   }
 
   /** \brief PyTorch's default initialisation: weights and biases U(-1/sqrt(fan_in),
-   * 1/sqrt(fan_in)), batch-norm scale 1, shift 0, running mean 0 and variance 1.
+   * 1/sqrt(fan_in)), batch-norm scale 1, shift 0, running mean 0 and variance 1; the local
+   * support directions as the first layer's weights.
    */
   void
   initialize (std::uint64_t seed);
+
+  /** \brief Takes the parameters and buffers of a network that differs from this one only in
+   * having no local support (its layout is the first part of this one's), and scales this
+   * network's local support directions by local_scale: a small scale starts from the
+   * other network's function with directions that can still learn (at 0 every support is 0
+   * and its gradient too). False when the other network is not of that kind.
+   */
+  bool
+  growFrom (const PointNet<Scalar>& other, Scalar local_scale);
 
   std::vector<Scalar>&
   getParameters ()
@@ -270,9 +292,16 @@ private:
   layerOutput (const Matrix* input, BatchNormCache<Scalar>* cache, Matrix& ping, Matrix& pong);
   const Matrix*
   activate (const LayerSlots& slots, Matrix& z, BatchNormCache<Scalar>* cache, int threads) const;
-  /** \brief The per-point MLP; the last per-point feature (in ping, pong or the tape). */
+  /** \brief The first layer's local support of the clouds of offsets (points x first width),
+   * with the winners in the tape when there is one; empty without local support.
+   */
+  void
+  localTerm (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& support, int threads) const;
+  /** \brief The per-point MLP; the last per-point feature (in ping, pong or the tape). support:
+   * localTerm's rows of these points (ignored without local support).
+   */
   const Matrix&
-  pointLayers (const Matrix& points, Tape* tape, Matrix& ping, Matrix& pong, int threads) const;
+  pointLayers (const Matrix& points, const Matrix& support, Tape* tape, Matrix& ping, Matrix& pong, int threads) const;
   /** \brief The global MLP on the pooled features (one row per cloud), times the first head
    * layer's weights for the global part.
    */
@@ -292,6 +321,7 @@ private:
   PointNetConfig config_;
   std::vector<LayerSlots> point_slots_, global_slots_, head_slots_;
   LayerSlots output_slots_;
+  std::size_t local_weight_ = 0;  // offset of the local support directions, when local_radius > 0
   std::vector<Scalar> parameters_, gradients_, buffers_;
   int threads_ = 1;
   std::size_t inference_chunk_ = std::size_t (1) << 15;

@@ -92,7 +92,9 @@ public:
 
   /** \brief Starts the run from a trained model's weights (parameters and batch-norm running
    * statistics) instead of a random initialisation: fine-tuning. Refused after the first
-   * iteration, and for a model of another architecture or input normalisation.
+   * iteration, and for a model of another architecture or input normalisation, but for one
+   * that differs only in having no local support: this run's network grows it from that
+   * model (PointNet::growFrom, the directions at a hundredth of their initial size).
    */
   bool
   setInitialModel (const EmbeddingModel& model, std::string& error);
