@@ -1,11 +1,10 @@
 #pragma once
 
+#include "kernels/kernel_api.h"
+
 #include <Eigen/Core>
 
 #include <cassert>
-
-// The kernels library hides everything but these entry points (its Eigen included).
-#define PCL_SYMMATCH_KERNEL_API __attribute__ ((visibility ("default")))
 
 namespace pcl {
 namespace symmatch {

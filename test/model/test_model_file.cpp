@@ -447,23 +447,17 @@ TEST_F (ModelFileTest, ALocalSupportModelIsVersionFourWithItsRadius)
     EmbeddingModel::Ptr model = std::make_shared<EmbeddingModel> (config, model_->getNormalization ());
     model->getNetwork ().initialize (43);
     if (principal) {
-      const EmbeddingModel::Ptr with_reference = principalFrameModel (*model_, 3);
-      model->setNormalization (with_reference->getNormalization ());
-      model->setReference (with_reference->getReference ());
+      model->setNormalization ({InputNormalization::Mode::PRINCIPAL_FRAME, 0.5f});
+      model->setReference (principalFrameModel (*model_, 3)->getReference ());
     }
     const std::string bytes = serializeModel (*model);
     EXPECT_EQ (getU32 (bytes, kVersionAt), 4u);
     // The radius ends the header; both reference sections follow the buffers, empty or not.
     EXPECT_EQ (getU32 (bytes, kHeaderSizeAt), kParameterCountAt + 4);
-    float radius;
-    const std::uint32_t bits = getU32 (bytes, kParameterCountAt);
-    std::memcpy (&radius, &bits, sizeof radius);
-    EXPECT_EQ (radius, 0.25f);
-    const std::size_t parameters = model->getNetwork ().getParameters ().size ();
-    EXPECT_EQ (parameters, parameters_ + 3 * 8);  // the first layer's 8 directions
-    const std::size_t reference_at =
-        kParametersAt + 4 + 4 * parameters + 8 + 4 * model_->getNetwork ().getBuffers ().size ();
-    const std::size_t reference_values = principal ? 12 : 0;
+    EXPECT_EQ (getU32 (bytes, kParameterCountAt), 0x3E800000u);                      // 0.25f
+    EXPECT_EQ (model->getNetwork ().getParameters ().size (), parameters_ + 3 * 8);  // the first layer's 8 directions
+    const std::size_t reference_at = buffers_at_ + 4 + 4 * 3 * 8 + 4 * model_->getNetwork ().getBuffers ().size ();
+    const std::size_t reference_values = principal ? 12 : 0;  // 3 rows of 4
     EXPECT_EQ (getU64 (bytes, reference_at), reference_values);
     EXPECT_EQ (getU64 (bytes, reference_at + 8 + 4 * reference_values), 0u);
     EXPECT_EQ (bytes.size (), reference_at + 8 + 4 * reference_values + 8 + 4);
@@ -474,7 +468,6 @@ TEST_F (ModelFileTest, ALocalSupportModelIsVersionFourWithItsRadius)
     EXPECT_EQ (serializeModel (*loaded), bytes);
     for (std::size_t size = 1; size < bytes.size (); ++size)
       EXPECT_NE (std::string::npos, rejection (bytes.substr (0, size)).find ("truncated")) << "at " << size;
-
     // A radius that is not positive, or not a number, describes no network with local support.
     for (const float bad : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN ()}) {
       std::string edited = bytes;

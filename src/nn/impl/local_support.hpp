@@ -1,5 +1,6 @@
 #pragma once
 
+#include "kernels/support_update.h"
 #include <pcl/symmatch/nn/local_support.h>
 
 #include <algorithm>
@@ -53,17 +54,19 @@ localSupport (const MatrixT<Scalar>& points, const std::vector<int>& offsets, Sc
       sorted[std::size_t (k)] = {detail::cellOf (points, begin + k, low, radius), begin + k};
     std::sort (sorted.begin (), sorted.end ());
     std::vector<Cell> cells (sorted.size ());
+    std::vector<int> ids (sorted.size ());
     std::vector<Scalar> xyz (3 * sorted.size ());
     for (std::size_t k = 0; k < sorted.size (); ++k) {
       cells[k] = sorted[k].first;
+      ids[k] = sorted[k].second;
       for (int a = 0; a < 3; ++a)
-        xyz[3 * k + a] = points (sorted[k].second, a);
+        xyz[3 * k + a] = points (ids[k], a);
     }
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (int k = 0; k < size; ++k) {
       const Cell& cell = cells[std::size_t (k)];
-      const Scalar* p = &xyz[3 * std::size_t (k)];
-      const int i = sorted[std::size_t (k)].second;
+      const int i = ids[std::size_t (k)];
+      // The point itself gives 0, where every maximum starts.
       Eigen::Array<Scalar, Eigen::Dynamic, 1> best = Eigen::Array<Scalar, Eigen::Dynamic, 1>::Zero (channels);
       Eigen::ArrayXi winner = Eigen::ArrayXi::Constant (channels, i);
       for (std::int64_t dx = -1; dx <= 1; ++dx)
@@ -73,22 +76,8 @@ localSupport (const MatrixT<Scalar>& points, const std::vector<int>& offsets, Sc
               std::size_t (std::lower_bound (cells.begin (), cells.end (), first) - cells.begin ());
           const std::size_t to =
               std::size_t (std::lower_bound (cells.begin () + from, cells.end (), last) - cells.begin ());
-          for (std::size_t m = from; m < to; ++m) {
-            const Scalar* q = &xyz[3 * m];
-            const Scalar d0 = q[0] - p[0], d1 = q[1] - p[1], d2 = q[2] - p[2];
-            if (d0 * d0 + d1 * d1 + d2 * d2 > radius_sq || m == std::size_t (k))
-              continue;
-            const int j = sorted[m].second;
-            Scalar* top = best.data ();
-            int* arg = winner.data ();
-            // Branch-free, so that the channels vectorise.
-            for (Eigen::Index c = 0; c < channels; ++c) {
-              const Scalar v = d0 * w0[c] + d1 * w1[c] + d2 * w2[c];
-              const bool up = v > top[c];
-              top[c] = up ? v : top[c];
-              arg[c] = up ? j : arg[c];
-            }
-          }
+          supportUpdate (&xyz[3 * std::size_t (k)], xyz.data () + 3 * from, ids.data () + from, to - from, radius_sq,
+                         w0, w1, w2, channels, best.data (), winner.data ());
         }
       support.row (i) = best.transpose ().matrix ();
       if (argmax)
