@@ -96,3 +96,27 @@ TEST (LocalSupport, GradientMatchesFiniteDifferences)
   pcl::symmatch::test::expectGradientMatches (weight.data (), weight.size (), loss, d_weight.data ());
   pcl::symmatch::test::expectGradientMatches (points.data (), points.size (), loss, d_points.data ());
 }
+
+TEST (LocalSupport, CloudsOfAstronomicallyManyCellsStayExact)
+{
+  // Far more cells than an int64 counts: the far ones merge, and the result is still exact.
+  Random random (9);
+  MatrixT<double> points = randomMatrix<MatrixT<double>> (30, 3, random);
+  points.row (29) << 1e300, -1e300, 5.0;
+  points.row (28) = points.row (29) + Eigen::RowVector3d (0.0, 0.0, 1e-301);
+  const RowMatrixT<double> weight = randomMatrix<RowMatrixT<double>> (4, 3, random);
+  for (const double radius : {1e-290, 0.5}) {
+    MatrixT<double> support;
+    localSupport (points, {0, 30}, radius, Directions (weight.data (), 4, 3), support);
+    EXPECT_LT ((support - bruteForce (points, {0, 30}, radius, weight)).cwiseAbs ().maxCoeff (), 1e-12) << radius;
+  }
+  // Floats at the ends of their range.
+  MatrixT<float> wide = MatrixT<float>::Zero (3, 3);
+  wide.row (0).setConstant (-3e38f);
+  wide.row (1).setConstant (3e38f);
+  wide (2, 0) = 3e38f;
+  const RowMatrixT<float> up = RowMatrixT<float>::Ones (1, 3);
+  MatrixT<float> support;
+  localSupport (wide, {0, 3}, 1.0f, Eigen::Map<const RowMatrixT<float>> (up.data (), 1, 3), support);
+  EXPECT_TRUE (support.isZero ());
+}

@@ -15,14 +15,20 @@ namespace detail {
 
 using Cell = std::array<std::int64_t, 3>;
 
-/** \brief The grid cell of a point, cells of side radius from the cloud's lowest corner. */
+/** \brief The grid cell of a point, cells of side radius from the cloud's lowest corner. A
+ * cloud more than 2^62 radii across (a tiny radius, or coordinates near the float range) has
+ * its far cells clamped, which merges them and keeps the result exact.
+ */
 template <typename Scalar>
 Cell
 cellOf (const MatrixT<Scalar>& points, Eigen::Index row, const Eigen::Matrix<Scalar, 1, 3>& low, Scalar radius)
 {
+  constexpr double kFarthest = 4.6e18;  // within int64's range
   Cell cell;
-  for (int k = 0; k < 3; ++k)
-    cell[k] = std::int64_t (std::floor ((points (row, k) - low[k]) / radius));
+  for (int k = 0; k < 3; ++k) {
+    const double steps = std::floor ((double (points (row, k)) - double (low[k])) / double (radius));
+    cell[k] = std::int64_t (std::min (steps, kFarthest));
+  }
   return cell;
 }
 
