@@ -86,25 +86,30 @@ BM_Gemm2000 (benchmark::State& state)
   setRates (state, 2.0 * 2000.0 * 2000.0 * 2000.0);
 }
 
-/** \brief Inference on one cloud of range (0) points in chunks of range (1) (PointNet::embed):
- * a chunk of the whole cloud is one pass, smaller chunks compute the per-point MLP twice.
- */
+/** \brief Times model.embed of cloud and reports its rates. */
 void
-BM_Inference (benchmark::State& state)
+timeEmbedding (benchmark::State& state, const EmbeddingModel& model, const Eigen::MatrixXf& cloud)
 {
-  const int points = int (state.range (0));
-  EmbeddingModel model;
-  model.getNetwork ().initialize (3);
-  model.getNetwork ().setInferenceChunk (std::size_t (state.range (1)));
-  Random random (3);
-  const Eigen::MatrixXf cloud = randomCloud (points, random);
   Eigen::MatrixXf embedding;
   for (auto _ : state) {
     if (!model.embed (cloud, embedding, kThreads))
       state.SkipWithError ("embedding failed");
     benchmark::DoNotOptimize (embedding.data ());
   }
-  setRates (state, model.getNetwork ().forwardFlops (std::size_t (points), 1));
+  setRates (state, model.getNetwork ().forwardFlops (std::size_t (cloud.rows ()), 1));
+}
+
+/** \brief Inference on one cloud of range (0) points in chunks of range (1) (PointNet::embed):
+ * a chunk of the whole cloud is one pass, smaller chunks compute the per-point MLP twice.
+ */
+void
+BM_Inference (benchmark::State& state)
+{
+  EmbeddingModel model;
+  model.getNetwork ().initialize (3);
+  model.getNetwork ().setInferenceChunk (std::size_t (state.range (1)));
+  Random random (3);
+  timeEmbedding (state, model, randomCloud (int (state.range (0)), random));
 }
 
 /** \brief Inference on a synthetic figure of range (0) points, in the training frame's scale,
@@ -114,21 +119,15 @@ BM_Inference (benchmark::State& state)
 void
 BM_InferenceOnFigure (benchmark::State& state)
 {
-  const int points = int (state.range (0));
   PointNetConfig config;
   config.local_radius = float (state.range (1)) / 1000.0f;
   InputNormalization normalization;
   normalization.target_rms = kTrainingTargetRms;
   EmbeddingModel model (config, normalization);
   model.getNetwork ().initialize (3);
-  const Eigen::MatrixXf cloud = SyntheticFigure (FigureProportions (), points, 3).computePoints (FigurePose ());
-  Eigen::MatrixXf embedding;
-  for (auto _ : state) {
-    if (!model.embed (cloud, embedding, kThreads))
-      state.SkipWithError ("embedding failed");
-    benchmark::DoNotOptimize (embedding.data ());
-  }
-  setRates (state, model.getNetwork ().forwardFlops (std::size_t (points), 1));
+  const Eigen::MatrixXf cloud =
+      SyntheticFigure (FigureProportions (), int (state.range (0)), 3).computePoints (FigurePose ());
+  timeEmbedding (state, model, cloud);
 }
 
 /** \brief Training shapes as the training app prepares them: a synthetic figure of 5000

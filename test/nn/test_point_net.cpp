@@ -15,9 +15,10 @@ using pcl::symmatch::test::randomMatrix;
 namespace {
 
 PointNetConfig
-smallConfig ()
+smallConfig (float local_radius = 0.0f)
 {
-  const PointNetConfig config{{6, 8}, {5}, {7, 6}, 4};
+  PointNetConfig config{{6, 8}, {5}, {7, 6}, 4};
+  config.local_radius = local_radius;
   return config;
 }
 
@@ -105,9 +106,7 @@ TEST (PointNet, ParameterGradientsMatchFiniteDifferences)
 {
   // Without and with local support (a radius that gives each point about 9 neighbours).
   for (const float radius : {0.0f, 0.9f}) {
-    PointNetConfig config = smallConfig ();
-    config.local_radius = radius;
-    PointNet<double> net (config);
+    PointNet<double> net (smallConfig (radius));
     net.initialize (3);
     Random random (11);
     const std::vector<int> offsets{0, 9, 16, 24};
@@ -155,9 +154,7 @@ TEST (PointNet, InferenceMatchesTrainingWithTheSameStatistics)
   // cloud alone must reproduce that cloud's rows of the training pass: the two modes share
   // one implementation and differ only in where the statistics come from.
   for (const float radius : {0.0f, 0.9f}) {
-    PointNetConfig config = smallConfig ();
-    config.local_radius = radius;
-    PointNet<double> net (config);
+    PointNet<double> net (smallConfig (radius));
     net.initialize (9);
     Random random (13);
     const std::vector<int> offsets{0, 8, 20};
@@ -178,8 +175,7 @@ TEST (PointNet, ChunkedInferenceEqualsWholeCloudInference)
   // A chunk's local support is of neighbourhoods in the whole cloud, across chunks.
   for (const bool with_global : {true, false})
     for (const float radius : {0.0f, 0.7f}) {
-      PointNetConfig config = smallConfig ();
-      config.local_radius = radius;
+      PointNetConfig config = smallConfig (radius);
       if (!with_global)
         config.global_widths.clear ();
       PointNet<double> net (config);
@@ -219,9 +215,7 @@ TEST (PointNet, GrowsLocalSupportFromANetworkWithout)
   MatrixT<double> before;
   ASSERT_TRUE (plain.embed (points, before));
 
-  PointNetConfig config = smallConfig ();
-  config.local_radius = 0.7f;
-  PointNet<double> grown (config);
+  PointNet<double> grown (smallConfig (0.7f));
   grown.initialize (33);
   const std::vector<double> directions (grown.getParameters ().begin () + plain.getParameters ().size (),
                                         grown.getParameters ().end ());
