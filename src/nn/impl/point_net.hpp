@@ -234,8 +234,7 @@ PointNet<Scalar>::embed (const Matrix& points, const std::vector<int>& offsets, 
   // Inference is per point but for the max-pool: pool the per-point features chunk by chunk,
   // then compute them again, chunk by chunk, for the head. Memory is then chunk x the widest
   // layer instead of points x it, for the per-point MLP run twice (a sixth more work with
-  // the default widths).
-  // The local support is of the whole cloud's neighbourhoods, found once.
+  // the default widths). The local support is of the whole cloud's neighbourhoods, found once.
   Matrix ping, pong, part, pooled, support;
   localTerm (points, offsets, nullptr, support, threads);
   const auto chunkRows = [&] (const Matrix& rows, Eigen::Index begin) {
@@ -301,6 +300,13 @@ PointNet<Scalar>::activate (const LayerSlots& s, Matrix& z, BatchNormCache<Scala
 }
 
 template <typename Scalar>
+Eigen::Map<const RowMatrixT<Scalar>>
+PointNet<Scalar>::localDirections () const
+{
+  return Eigen::Map<const RowMatrixT<Scalar>> (parameters_.data () + local_weight_, point_slots_.front ().out, 3);
+}
+
+template <typename Scalar>
 void
 PointNet<Scalar>::localTerm (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& support,
                              int threads) const
@@ -309,9 +315,7 @@ PointNet<Scalar>::localTerm (const Matrix& points, const std::vector<int>& offse
     support.resize (0, 0);
     return;
   }
-  const Eigen::Map<const RowMatrixT<Scalar>> directions (parameters_.data () + local_weight_, point_slots_.front ().out,
-                                                         3);
-  localSupport (points, offsets, Scalar (config_.local_radius), directions, support,
+  localSupport (points, offsets, Scalar (config_.local_radius), localDirections (), support,
                 tape ? &tape->local_argmax : nullptr, threads);
 }
 
@@ -487,10 +491,8 @@ PointNet<Scalar>::backward (Tape& tape, const Matrix& d_embedding, Matrix* d_poi
     else {
       linearBackward (tape.points, dz, linear (point_slots_[l]), grad, d_points, threads_, false);
       if (config_.local_radius > 0.0f) {
-        const int width = point_slots_.front ().out;
-        const Eigen::Map<const RowMatrixT<Scalar>> directions (parameters_.data () + local_weight_, width, 3);
-        Eigen::Map<RowMatrixT<Scalar>> d_directions (gradients_.data () + local_weight_, width, 3);
-        localSupportBackward (tape.points, tape.local_argmax, directions, dz, d_directions, d_points, threads_);
+        Eigen::Map<RowMatrixT<Scalar>> d_directions (gradients_.data () + local_weight_, point_slots_.front ().out, 3);
+        localSupportBackward (tape.points, tape.local_argmax, localDirections (), dz, d_directions, d_points, threads_);
       }
     }
   }

@@ -292,6 +292,9 @@ private:
   layerOutput (const Matrix* input, BatchNormCache<Scalar>* cache, Matrix& ping, Matrix& pong);
   const Matrix*
   activate (const LayerSlots& slots, Matrix& z, BatchNormCache<Scalar>* cache, int threads) const;
+  /** \brief The local support directions (first width x 3, row-major) in the parameters. */
+  Eigen::Map<const RowMatrixT<Scalar>>
+  localDirections () const;
   /** \brief The first layer's local support of the clouds of offsets (points x first width),
    * with the winners in the tape when there is one; empty without local support.
    */
