@@ -1,17 +1,27 @@
-// The learned descriptor next to PCL's own on one 5000-point cloud, and descriptor matching.
+// The learned descriptor next to PCL's own on one 5000-point cloud, descriptor matching, and
+// two 5000-point clouds matched end to end, from their files, each way.
 //
 //   build/bench/bench_pcl --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <pcl/symmatch/data/synthetic_figure.h>
+#include <pcl/symmatch/default_model.h>
+#include <pcl/symmatch/embedding_correspondence_estimation.h>
 #include <pcl/symmatch/embedding_estimation.h>
+#include <pcl/symmatch/model_file.h>
 #include <pcl/symmatch/point_types.h>
+#include <pcl/symmatch/shape_io.h>
 
 #include <pcl/common/common.h>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/features/shot_omp.h>
+#include <pcl/io/pcd_io.h>
 #include <pcl/registration/correspondence_estimation.h>
 
 #include <benchmark/benchmark.h>
+
+#include <unistd.h>
+
+#include <filesystem>
 
 using namespace pcl::symmatch;
 
@@ -170,15 +180,117 @@ BM_NormalsAndSHOT (benchmark::State& state)
   }
 }
 
+/** \brief Nearest descriptors of one cloud in another, by products (0) or by PCL's kd-tree (1). */
 void
 BM_DescriptorCorrespondences (benchmark::State& state)
 {
   const EmbeddingModel::ConstPtr model = defaultArchitecture ();
   const auto source = embed (figureCloud (1), model), target = embed (figureCloud (2), model);
+  EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
+  matcher.setNumberOfThreads (kThreads);
+  matcher.setDescriptorSearch (state.range (0) == 0 ? DescriptorSearch::PRODUCTS : DescriptorSearch::KDTREE);
   for (auto _ : state) {
-    pcl::registration::CorrespondenceEstimation<pcl::SymmatchSignature20, pcl::SymmatchSignature20> search;
-    search.setInputSource (source);
-    search.setInputTarget (target);
+    pcl::Correspondences correspondences;
+    matcher.matchDescriptors (source, target, correspondences);
+    benchmark::DoNotOptimize (correspondences.data ());
+  }
+}
+
+/** \brief Two figures in PCD files in a folder of their own, removed at exit. */
+class FigureFiles
+{
+public:
+  FigureFiles () : folder_ (std::filesystem::temp_directory_path () / ("bench_pcl_" + std::to_string (::getpid ())))
+  {
+    std::filesystem::create_directories (folder_);
+    pcl::io::savePCDFileBinary (source (), *figureCloud (1));
+    pcl::io::savePCDFileBinary (target (), *figureCloud (2));
+  }
+  ~FigureFiles () { std::filesystem::remove_all (folder_); }
+  FigureFiles (const FigureFiles&) = delete;
+  FigureFiles&
+  operator= (const FigureFiles&) = delete;
+
+  std::string
+  source () const
+  {
+    return (folder_ / "source.pcd").string ();
+  }
+  std::string
+  target () const
+  {
+    return (folder_ / "target.pcd").string ();
+  }
+
+private:
+  std::filesystem::path folder_;
+};
+
+const FigureFiles&
+figureFiles ()
+{
+  static const FigureFiles files;
+  return files;
+}
+
+/** \brief What pcl_symmatch_match does: the installed default model and both files read,
+ * both clouds embedded, each source point matched.
+ */
+void
+BM_MatchLearnedFromFiles (benchmark::State& state)
+{
+  const std::string model_path = getDefaultModelPath ();
+  if (model_path.empty ()) {
+    state.SkipWithError ("no default model in the build or install tree");
+    return;
+  }
+  const FigureFiles& files = figureFiles ();
+  for (auto _ : state) {
+    std::string error;
+    const EmbeddingModel::Ptr model = loadModel (model_path, error);
+    const auto source = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+    const auto target = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+    if (!model || !loadShape (files.source (), *source, error) || !loadShape (files.target (), *target, error)) {
+      state.SkipWithError (error.c_str ());
+      return;
+    }
+    EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
+    matcher.setModel (model);
+    matcher.setNumberOfThreads (kThreads);
+    matcher.setInputSource (source);
+    matcher.setInputTarget (target);
+    pcl::Correspondences correspondences;
+    matcher.compute (correspondences);
+    benchmark::DoNotOptimize (correspondences.data ());
+  }
+}
+
+/** \brief A plain PCL program on the same files: normals and FPFH of both clouds, then each
+ * source point matched to its nearest target FPFH by a kd-tree.
+ */
+void
+BM_MatchFPFHFromFiles (benchmark::State& state)
+{
+  const FigureFiles& files = figureFiles ();
+  for (auto _ : state) {
+    pcl::PointCloud<pcl::FPFHSignature33>::Ptr descriptors[2];
+    const std::string paths[2] = {files.source (), files.target ()};
+    for (int c = 0; c < 2; ++c) {
+      const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+      if (pcl::io::loadPCDFile (paths[c], *cloud) != 0) {
+        state.SkipWithError ("a figure file cannot be read");
+        return;
+      }
+      pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fpfh (kThreads);
+      fpfh.setInputCloud (cloud);
+      fpfh.setInputNormals (normals (cloud));
+      fpfh.setRadiusSearch (radius (*cloud));
+      descriptors[c] = std::make_shared<pcl::PointCloud<pcl::FPFHSignature33>> ();
+      fpfh.compute (*descriptors[c]);
+    }
+    pcl::registration::CorrespondenceEstimation<pcl::FPFHSignature33, pcl::FPFHSignature33> search;
+    search.setInputSource (descriptors[0]);
+    search.setInputTarget (descriptors[1]);
     pcl::Correspondences correspondences;
     search.determineCorrespondences (correspondences);
     benchmark::DoNotOptimize (correspondences.data ());
@@ -193,5 +305,7 @@ BENCHMARK (BM_EmbeddingFeaturePrincipalFrameVote)->Unit (benchmark::kMillisecond
 BENCHMARK (BM_Normals)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_NormalsAndFPFH)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_NormalsAndSHOT)->Unit (benchmark::kMillisecond)->UseRealTime ();
-BENCHMARK (BM_DescriptorCorrespondences)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_DescriptorCorrespondences)->Arg (0)->Arg (1)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_MatchLearnedFromFiles)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_MatchFPFHFromFiles)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK_MAIN ();

@@ -5,7 +5,7 @@
 # - no source file sits directly in src/, and no source file is over 700 lines.
 cmake_minimum_required(VERSION 3.16)
 
-set(layers common kernels nn model visualization io geometry features matching data evaluation training programs)
+set(layers common kernels nn model visualization io geometry matching features data evaluation training programs)
 set(failures "")
 
 # The layer of a file, by its path relative to the repository root.

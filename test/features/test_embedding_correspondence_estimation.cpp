@@ -58,10 +58,15 @@ bruteForce (const pcl::PointCloud<pcl::SymmatchSignature20>& source,
 
 }  // namespace
 
-TEST (EmbeddingCorrespondenceEstimation, MatchesAreNearestDescriptors)
+// Each search, exact either way, must give the same answers.
+class EmbeddingSearch : public ::testing::TestWithParam<DescriptorSearch>
+{};
+
+TEST_P (EmbeddingSearch, MatchesAreNearestDescriptors)
 {
   EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
   ASSERT_TRUE (matcher.setModel (smallModel ()));
+  matcher.setDescriptorSearch (GetParam ());
   matcher.setNumberOfThreads (2);
   matcher.setInputSource (figure (1));
   matcher.setInputTarget (figure (2));
@@ -74,12 +79,20 @@ TEST (EmbeddingCorrespondenceEstimation, MatchesAreNearestDescriptors)
   for (int i = 0; i < 600; ++i)
     agree += map[i] == expected[i];
   EXPECT_GE (agree, 598);  // exact ties may resolve either way
+  for (const auto& c : correspondences) {
+    const auto difference = Eigen::Map<const Eigen::Matrix<float, 20, 1>> (
+                                matcher.getSourceDescriptors ()[std::size_t (c.index_query)].descriptor) -
+                            Eigen::Map<const Eigen::Matrix<float, 20, 1>> (
+                                matcher.getTargetDescriptors ()[std::size_t (c.index_match)].descriptor);
+    EXPECT_NEAR (c.distance, difference.squaredNorm (), 1e-5f * (1 + difference.squaredNorm ()));
+  }
 }
 
-TEST (EmbeddingCorrespondenceEstimation, ReciprocalAndDistanceLimit)
+TEST_P (EmbeddingSearch, ReciprocalAndDistanceLimit)
 {
   EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
   ASSERT_TRUE (matcher.setModel (smallModel ()));
+  matcher.setDescriptorSearch (GetParam ());
   matcher.setInputSource (figure (1));
   matcher.setInputTarget (figure (2));
   pcl::Correspondences all, mutual, near;
@@ -105,19 +118,35 @@ TEST (EmbeddingCorrespondenceEstimation, ReciprocalAndDistanceLimit)
     EXPECT_LE (c.distance, limit * limit * 1.0001f);
 }
 
-TEST (EmbeddingCorrespondenceEstimation, NonFinitePointsGetNoMatch)
+TEST_P (EmbeddingSearch, NonFinitePointsGetNoMatchAndAreNoMatch)
 {
-  const auto source = figure (1);
+  const auto source = figure (1), target = figure (2);
   (*source)[7].x = std::numeric_limits<float>::quiet_NaN ();
   EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
   ASSERT_TRUE (matcher.setModel (smallModel ()));
+  matcher.setDescriptorSearch (GetParam ());
   matcher.setInputSource (source);
-  matcher.setInputTarget (figure (2));
+  matcher.setInputTarget (target);
   pcl::Correspondences correspondences;
   ASSERT_TRUE (matcher.compute (correspondences));
   EXPECT_EQ (correspondences.size (), 599u);
   EXPECT_EQ (toIndexMap (correspondences, 600)[7], -1);
+
+  // A target point that a source point matches, made non-finite, is matched by none.
+  const int taken = correspondences.front ().index_match;
+  (*target)[std::size_t (taken)].z = std::numeric_limits<float>::infinity ();
+  matcher.setInputTarget (target);
+  ASSERT_TRUE (matcher.compute (correspondences));
+  EXPECT_EQ (correspondences.size (), 599u);
+  for (const auto& c : correspondences)
+    EXPECT_NE (c.index_match, taken);
 }
+
+INSTANTIATE_TEST_SUITE_P (EmbeddingCorrespondenceEstimation, EmbeddingSearch,
+                          ::testing::Values (DescriptorSearch::PRODUCTS, DescriptorSearch::KDTREE),
+                          [] (const ::testing::TestParamInfo<DescriptorSearch>& info) {
+                            return info.param == DescriptorSearch::PRODUCTS ? "Products" : "Tree";
+                          });
 
 TEST (EmbeddingCorrespondenceEstimation, RefusesWhatItCannotUse)
 {

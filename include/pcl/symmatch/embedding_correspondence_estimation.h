@@ -23,10 +23,21 @@ namespace symmatch {
  */
 constexpr float default_no_match_distance = 0.5f;
 
+/** \brief How EmbeddingCorrespondenceEstimation finds a descriptor's nearest neighbour. */
+enum class DescriptorSearch
+{
+  /** Exact, by blocked matrix products of the descriptors (nearestRows): in their 20
+   * dimensions a k-d tree scans most of the cloud anyway, and the products run at the
+   * machine's multiply rate (doc/benchmarks.md, "Descriptor search"). */
+  PRODUCTS,
+  /** PCL's KdTreeFLANN, through pcl::registration::CorrespondenceEstimation. */
+  KDTREE
+};
+
 /** \brief Correspondences between two clouds from the learned embedding: each source point
- * is matched to its nearest target point in descriptor space (PCL's KdTree, through
- * pcl::registration::CorrespondenceEstimation), optionally only mutual matches and only
- * matches closer than a maximum descriptor distance.
+ * is matched to its nearest target point in descriptor space (by default an exact search by
+ * matrix products, or PCL's KdTree: setDescriptorSearch), optionally only mutual matches and
+ * only matches closer than a maximum descriptor distance.
  *
  * Correspondence::index_query is a source index, index_match a target index, distance the
  * squared Euclidean descriptor distance (PCL's convention). Source points with a
@@ -89,7 +100,22 @@ public:
     return max_distance_;
   }
 
-  /** \brief Threads of the embedding (0: all cores). */
+  /** \brief How nearest descriptors are found (default DescriptorSearch::PRODUCTS). Both
+   * are exact; they differ only in speed and, between equally near descriptors, in which
+   * one they pick.
+   */
+  void
+  setDescriptorSearch (DescriptorSearch search)
+  {
+    search_ = search;
+  }
+  DescriptorSearch
+  getDescriptorSearch () const
+  {
+    return search_;
+  }
+
+  /** \brief Threads of the embedding and of the search by products (0: all cores). */
   void
   setNumberOfThreads (unsigned int threads)
   {
@@ -109,6 +135,14 @@ public:
   bool
   compute (pcl::Correspondences& correspondences);
 
+  /** \brief Matches two clouds of descriptors computed already (as compute () does once it
+   * has embedded its clouds), with this estimator's search, reciprocity and distance limit.
+   * Rows with a non-finite value neither match nor are matched.
+   */
+  void
+  matchDescriptors (const typename Descriptors::ConstPtr& source, const typename Descriptors::ConstPtr& target,
+                    pcl::Correspondences& correspondences) const;
+
   /** \brief The descriptors of the last compute (NaN rows for non-finite points). */
   const Descriptors&
   getSourceDescriptors () const
@@ -122,8 +156,15 @@ public:
   }
 
 private:
+  void
+  searchByProducts (const Descriptors& source, const Descriptors& target, pcl::Correspondences& correspondences) const;
+  void
+  searchByTree (const typename Descriptors::ConstPtr& source, const typename Descriptors::ConstPtr& target,
+                pcl::Correspondences& correspondences) const;
+
   EmbeddingModel::ConstPtr model_;
   typename PointCloud::ConstPtr source_, target_;
+  DescriptorSearch search_ = DescriptorSearch::PRODUCTS;
   bool reciprocal_ = false;
   float max_distance_ = std::numeric_limits<float>::max ();
   unsigned int threads_ = 0;

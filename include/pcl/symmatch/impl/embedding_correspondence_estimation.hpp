@@ -2,6 +2,7 @@
 
 #include <pcl/symmatch/embedding_correspondence_estimation.h>
 #include <pcl/symmatch/embedding_estimation.h>
+#include <pcl/symmatch/matching/nearest_rows.h>
 #include <pcl/symmatch/model_file.h>
 
 #include <pcl/console/print.h>
@@ -62,21 +63,98 @@ EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::compute (pcl::Correspond
     if (descriptors->size () != cloud->size ())
       return false;  // the estimation said why
   }
-  // The search skips what has no descriptor: non-finite source points are not queried.
-  pcl::IndicesPtr valid (new pcl::Indices);
-  for (std::size_t i = 0; i < source_descriptors_->size (); ++i)
-    if (std::isfinite ((*source_descriptors_)[i].descriptor[0]))
-      valid->push_back (pcl::index_t (i));
+  matchDescriptors (source_descriptors_, target_descriptors_, correspondences);
+  return true;
+}
+
+template <typename PointT, typename DescriptorT>
+void
+EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::matchDescriptors (const typename Descriptors::ConstPtr& source,
+                                                                          const typename Descriptors::ConstPtr& target,
+                                                                          pcl::Correspondences& correspondences) const
+{
+  correspondences.clear ();
+  if (search_ == DescriptorSearch::PRODUCTS)
+    searchByProducts (*source, *target, correspondences);
+  else
+    searchByTree (source, target, correspondences);
+}
+
+namespace detail {
+
+/** \brief The indices of a cloud's finite descriptors. */
+template <typename DescriptorT>
+pcl::IndicesPtr
+finiteDescriptors (const pcl::PointCloud<DescriptorT>& cloud)
+{
+  pcl::IndicesPtr indices (new pcl::Indices);
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+    if (std::isfinite (cloud[i].descriptor[0]))
+      indices->push_back (pcl::index_t (i));
+  return indices;
+}
+
+/** \brief The descriptors of a cloud at some indices, as the rows of a matrix. */
+template <typename DescriptorT>
+Eigen::MatrixXf
+descriptorRows (const pcl::PointCloud<DescriptorT>& cloud, const pcl::Indices& indices)
+{
+  const int size = DescriptorT::descriptorSize ();
+  Eigen::MatrixXf rows (Eigen::Index (indices.size ()), size);
+  for (Eigen::Index r = 0; r < rows.rows (); ++r)
+    rows.row (r) =
+        Eigen::Map<const Eigen::RowVectorXf> (cloud[std::size_t (indices[std::size_t (r)])].descriptor, size);
+  return rows;
+}
+
+}  // namespace detail
+
+template <typename PointT, typename DescriptorT>
+void
+EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::searchByProducts (const Descriptors& source_descriptors,
+                                                                          const Descriptors& target_descriptors,
+                                                                          pcl::Correspondences& correspondences) const
+{
+  const pcl::IndicesPtr source_indices = detail::finiteDescriptors (source_descriptors),
+                        target_indices = detail::finiteDescriptors (target_descriptors);
+  const Eigen::MatrixXf source = detail::descriptorRows (source_descriptors, *source_indices),
+                        target = detail::descriptorRows (target_descriptors, *target_indices);
+  if (source.rows () == 0 || target.rows () == 0)
+    return;
+  std::vector<int> forward, backward;
+  nearestRows (source, target, forward, int (threads_));
+  if (reciprocal_)
+    nearestRows (target, source, backward, int (threads_));
+  // PCL's convention: squared distances, kept up to the square of the limit.
+  const double max_squared = double (max_distance_) * double (max_distance_);
+  correspondences.reserve (forward.size ());
+  for (std::size_t i = 0; i < forward.size (); ++i) {
+    const int j = forward[i];
+    if (reciprocal_ && backward[std::size_t (j)] != int (i))
+      continue;
+    // Recomputed from the difference: the product form loses digits to cancellation.
+    const float squared = (source.row (Eigen::Index (i)) - target.row (j)).squaredNorm ();
+    if (double (squared) <= max_squared)
+      correspondences.emplace_back ((*source_indices)[i], (*target_indices)[std::size_t (j)], squared);
+  }
+}
+
+template <typename PointT, typename DescriptorT>
+void
+EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::searchByTree (const typename Descriptors::ConstPtr& source,
+                                                                      const typename Descriptors::ConstPtr& target,
+                                                                      pcl::Correspondences& correspondences) const
+{
   pcl::registration::CorrespondenceEstimation<DescriptorT, DescriptorT> search;
-  search.setInputTarget (target_descriptors_);
-  search.setInputSource (source_descriptors_);
-  search.setIndicesSource (valid);
+  search.setInputTarget (target);
+  search.setInputSource (source);
+  // Non-finite source points are not queried; the tree leaves non-finite targets out itself.
+  search.setIndicesSource (detail::finiteDescriptors (*source));
   const double max_distance = double (max_distance_);
   if (reciprocal_)
     search.determineReciprocalCorrespondences (correspondences, max_distance);
   else
     search.determineCorrespondences (correspondences, max_distance);
-  return true;
 }
 
 }  // namespace symmatch
