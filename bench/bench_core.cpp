@@ -1,6 +1,6 @@
-// Speed of the numeric core: inference, the supervised and unsupervised training steps, the
-// drawing of a training batch, and the large float matrix product they are measured against,
-// all in one process.
+// Speed of the numeric core: inference, the first layer's local support, the supervised and unsupervised training
+// steps, the drawing of a training batch, and the large float matrix product they are measured against, all in one
+// process.
 //
 //   build/bench/bench_core --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //
@@ -12,6 +12,7 @@
 #include "kernels/gemm.h"
 #include <pcl/symmatch/data/synthetic_figure.h>
 #include <pcl/symmatch/embedding_model.h>
+#include <pcl/symmatch/nn/local_support.h>
 #include <pcl/symmatch/training/training_pair_sampler.h>
 #include <pcl/symmatch/training/training_run.h>
 #include <pcl/symmatch/training/training_shape.h>
@@ -130,6 +131,35 @@ BM_InferenceOnFigure (benchmark::State& state)
   timeEmbedding (state, model, cloud);
 }
 
+/** \brief The first layer's local support alone, on BM_InferenceOnFigure's 5000-point figure in
+ * the training frame's scale (radius 0.1, 64 directions): as inference computes it (range (0)
+ * = 0) and as training does, with the point that won each maximum (1).
+ */
+void
+BM_LocalSupport (benchmark::State& state)
+{
+  InputNormalization normalization;
+  normalization.target_rms = kTrainingTargetRms;
+  const Eigen::MatrixXf figure = SyntheticFigure (FigureProportions (), 5000, 3).computePoints (FigurePose ());
+  std::vector<InputTransform> candidates;
+  if (!normalization.candidates (figure, candidates)) {
+    state.SkipWithError ("the figure cannot be normalised");
+    return;
+  }
+  const MatrixT<float> points = candidates.front ().apply (figure);
+  Random random (7);
+  const RowMatrixT<float> directions =
+      RowMatrixT<float>::NullaryExpr (64, 3, [&] { return float (random.uniform (-1, 1)); });
+  MatrixT<float> support;
+  Eigen::MatrixXi argmax;
+  for (auto _ : state) {
+    localSupport (points, {0, int (points.rows ())}, 0.1f,
+                  Eigen::Map<const RowMatrixT<float>> (directions.data (), 64, 3), support,
+                  state.range (0) ? &argmax : nullptr, kThreads);
+    benchmark::DoNotOptimize (support.data ());
+  }
+}
+
 /** \brief Training shapes as the training app prepares them: a synthetic figure of 5000
  * points in random poses, with its mirror symmetry, which scatters the rows and columns that
  * the commutativity loss gathers as a body's symmetry does.
@@ -238,6 +268,7 @@ BENCHMARK (BM_Inference)
     ->Unit (benchmark::kMillisecond)
     ->UseRealTime ();
 BENCHMARK (BM_InferenceOnFigure)->Args ({5000, 0})->Args ({5000, 100})->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_LocalSupport)->Arg (0)->Arg (1)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_DrawBatch)->Unit (benchmark::kMillisecond)->UseRealTime ();
 // Left to itself the library would time one step per repetition; this machine's speed drifts
 // over minutes, so a repetition averages 10 steps, as a training run's figure averages many.

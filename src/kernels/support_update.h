@@ -13,7 +13,8 @@ namespace symmatch {
  *
  * For each of the count candidate points q (xyz, three values each, ids their rows) within
  * sqrt(radius_sq) of p, and each channel c: if <(w0[c], w1[c], w2[c]), q - p> exceeds best[c],
- * it becomes best[c] and winner[c] the id of q; ties keep the earlier candidate.
+ * it becomes best[c] and winner[c] the id of q (winner may be null: then only best is kept);
+ * ties keep the earlier candidate.
  */
 PCL_SYMMATCH_KERNEL_API void
 supportUpdate (const float* p, const float* xyz, const int* ids, std::size_t count, float radius_sq, const float* w0,

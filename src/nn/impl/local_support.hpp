@@ -68,26 +68,38 @@ localSupport (const MatrixT<Scalar>& points, const std::vector<int>& offsets, Sc
       for (int a = 0; a < 3; ++a)
         xyz[3 * k + a] = points (ids[k], a);
     }
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (int k = 0; k < size; ++k) {
-      const Cell& cell = cells[std::size_t (k)];
-      const int i = ids[std::size_t (k)];
-      // The point itself gives 0, where every maximum starts.
-      Eigen::Array<Scalar, Eigen::Dynamic, 1> best = Eigen::Array<Scalar, Eigen::Dynamic, 1>::Zero (channels);
-      Eigen::ArrayXi winner = Eigen::ArrayXi::Constant (channels, i);
-      for (std::int64_t dx = -1; dx <= 1; ++dx)
-        for (std::int64_t dy = -1; dy <= 1; ++dy) {
-          const Cell first{cell[0] + dx, cell[1] + dy, cell[2] - 1}, last{cell[0] + dx, cell[1] + dy, cell[2] + 2};
-          const std::size_t from =
-              std::size_t (std::lower_bound (cells.begin (), cells.end (), first) - cells.begin ());
-          const std::size_t to =
-              std::size_t (std::lower_bound (cells.begin () + from, cells.end (), last) - cells.begin ());
-          supportUpdate (&xyz[3 * std::size_t (k)], xyz.data () + 3 * from, ids.data () + from, to - from, radius_sq,
-                         w0, w1, w2, channels, best.data (), winner.data ());
+#pragma omp parallel num_threads(threads)
+    {
+      Eigen::Array<Scalar, Eigen::Dynamic, 1> best (channels);
+      Eigen::ArrayXi winner (argmax ? channels : 0);
+      // The candidate runs of the last cell: points in order share their cells.
+      std::array<std::pair<std::size_t, std::size_t>, 9> runs;
+      const Cell* runs_cell = nullptr;
+#pragma omp for schedule(static)
+      for (int k = 0; k < size; ++k) {
+        const Cell& cell = cells[std::size_t (k)];
+        const int i = ids[std::size_t (k)];
+        if (!runs_cell || *runs_cell != cell) {
+          std::size_t r = 0;
+          for (std::int64_t dx = -1; dx <= 1; ++dx)
+            for (std::int64_t dy = -1; dy <= 1; ++dy, ++r) {
+              const Cell first{cell[0] + dx, cell[1] + dy, cell[2] - 1}, last{cell[0] + dx, cell[1] + dy, cell[2] + 2};
+              const auto from = std::lower_bound (cells.begin (), cells.end (), first);
+              runs[r] = {std::size_t (from - cells.begin ()),
+                         std::size_t (std::lower_bound (from, cells.end (), last) - cells.begin ())};
+            }
+          runs_cell = &cell;
         }
-      support.row (i) = best.transpose ().matrix ();
-      if (argmax)
-        argmax->row (i) = winner.transpose ().matrix ();
+        // The point itself gives 0, where every maximum starts.
+        best.setZero ();
+        winner.setConstant (i);
+        for (const auto& [from, to] : runs)
+          supportUpdate (&xyz[3 * std::size_t (k)], xyz.data () + 3 * from, ids.data () + from, to - from, radius_sq,
+                         w0, w1, w2, channels, best.data (), argmax ? winner.data () : nullptr);
+        support.row (i) = best.transpose ().matrix ();
+        if (argmax)
+          argmax->row (i) = winner.transpose ().matrix ();
+      }
     }
   }
 }
