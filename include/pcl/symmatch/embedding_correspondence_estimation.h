@@ -27,8 +27,8 @@ constexpr float default_no_match_distance = 0.5f;
 enum class DescriptorSearch
 {
   /** Exact, by blocked matrix products of the descriptors (nearestRows): in their 20
-   * dimensions a k-d tree scans most of the cloud anyway, and the products run at the
-   * machine's multiply rate (doc/benchmarks.md, "Descriptor search"). */
+   * dimensions a k-d tree scans most of the cloud anyway, and products scan faster
+   * (doc/benchmarks.md, "Descriptor search and matching from files"). */
   PRODUCTS,
   /** PCL's KdTreeFLANN, through pcl::registration::CorrespondenceEstimation. */
   KDTREE
