@@ -1,6 +1,6 @@
-// Speed of the numeric core: inference, the first layer's local support, the supervised and unsupervised training
-// steps, the drawing of a training batch, and the large float matrix product they are measured against, all in one
-// process.
+// Speed of the numeric core: inference, the first layer's local support, the supervised and
+// unsupervised training steps, the drawing of a training batch, and the large float matrix
+// product they are measured against, all in one process.
 //
 //   build/bench/bench_core --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //

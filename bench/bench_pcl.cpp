@@ -150,19 +150,25 @@ BM_Normals (benchmark::State& state)
     benchmark::DoNotOptimize (normals (cloud)->data ());
 }
 
+/** \brief Normals and FPFH of a cloud, as a PCL program computes them. */
+pcl::PointCloud<pcl::FPFHSignature33>::Ptr
+normalsAndFPFH (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud)
+{
+  pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fpfh (kThreads);
+  fpfh.setInputCloud (cloud);
+  fpfh.setInputNormals (normals (cloud));
+  fpfh.setRadiusSearch (radius (*cloud));
+  const auto out = std::make_shared<pcl::PointCloud<pcl::FPFHSignature33>> ();
+  fpfh.compute (*out);
+  return out;
+}
+
 void
 BM_NormalsAndFPFH (benchmark::State& state)
 {
   const auto cloud = figureCloud (1);
-  for (auto _ : state) {
-    pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fpfh (kThreads);
-    fpfh.setInputCloud (cloud);
-    fpfh.setInputNormals (normals (cloud));
-    fpfh.setRadiusSearch (radius (*cloud));
-    pcl::PointCloud<pcl::FPFHSignature33> out;
-    fpfh.compute (out);
-    benchmark::DoNotOptimize (out.data ());
-  }
+  for (auto _ : state)
+    benchmark::DoNotOptimize (normalsAndFPFH (cloud)->data ());
 }
 
 void
@@ -265,6 +271,20 @@ BM_MatchLearnedFromFiles (benchmark::State& state)
   }
 }
 
+/** \brief The installed default model read and checked, the first step of BM_MatchLearnedFromFiles. */
+void
+BM_LoadDefaultModel (benchmark::State& state)
+{
+  const std::string model_path = getDefaultModelPath ();
+  for (auto _ : state) {
+    std::string error;
+    if (!loadModel (model_path, error)) {
+      state.SkipWithError (error.c_str ());
+      return;
+    }
+  }
+}
+
 /** \brief A plain PCL program on the same files: normals and FPFH of both clouds, then each
  * source point matched to its nearest target FPFH by a kd-tree.
  */
@@ -281,12 +301,7 @@ BM_MatchFPFHFromFiles (benchmark::State& state)
         state.SkipWithError ("a figure file cannot be read");
         return;
       }
-      pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fpfh (kThreads);
-      fpfh.setInputCloud (cloud);
-      fpfh.setInputNormals (normals (cloud));
-      fpfh.setRadiusSearch (radius (*cloud));
-      descriptors[c] = std::make_shared<pcl::PointCloud<pcl::FPFHSignature33>> ();
-      fpfh.compute (*descriptors[c]);
+      descriptors[c] = normalsAndFPFH (cloud);
     }
     pcl::registration::CorrespondenceEstimation<pcl::FPFHSignature33, pcl::FPFHSignature33> search;
     search.setInputSource (descriptors[0]);
@@ -307,5 +322,6 @@ BENCHMARK (BM_NormalsAndFPFH)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_NormalsAndSHOT)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_DescriptorCorrespondences)->Arg (0)->Arg (1)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_MatchLearnedFromFiles)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_LoadDefaultModel)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_MatchFPFHFromFiles)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK_MAIN ();
