@@ -132,7 +132,20 @@ BM_EmbeddingFeaturePrincipalFrame (benchmark::State& state)
     benchmark::DoNotOptimize (embed (cloud, model)->data ());
 }
 
-/** \brief BM_EmbeddingFeaturePrincipalFrame with the turn chosen by the vote (-vote). */
+/** \brief BM_EmbeddingFeaturePrincipalFrame for a model without a turned reference (format
+ * version 2), which chooses by the distance to the reference.
+ */
+void
+BM_EmbeddingFeaturePrincipalFrameDistance (benchmark::State& state)
+{
+  const auto cloud = figureCloud (1);
+  const auto model = std::make_shared<EmbeddingModel> (*principalFrameArchitecture (*cloud));
+  model->setTurnedReference (Eigen::MatrixXf ());
+  for (auto _ : state)
+    benchmark::DoNotOptimize (embed (cloud, model)->data ());
+}
+
+/** \brief BM_EmbeddingFeaturePrincipalFrame with the turn chosen by the vote on more points (-vote). */
 void
 BM_EmbeddingFeaturePrincipalFrameVote (benchmark::State& state)
 {
@@ -316,6 +329,7 @@ BM_MatchFPFHFromFiles (benchmark::State& state)
 
 BENCHMARK (BM_EmbeddingFeature)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_EmbeddingFeaturePrincipalFrame)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_EmbeddingFeaturePrincipalFrameDistance)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_EmbeddingFeaturePrincipalFrameVote)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_Normals)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_NormalsAndFPFH)->Unit (benchmark::kMillisecond)->UseRealTime ();

@@ -88,9 +88,8 @@ readFrameChoice (int argc, char** argv, FrameChoice& choice)
 }
 
 const char* const frame_choice_usage =
-    "  -vote              choose each shape's turn by the vote of 1024 of its points (a model file\n"
-    "                     of version 3): right more often on partial shapes, at about ten times\n"
-    "                     the descriptor's cost\n";
+    "  -vote              choose each shape's turn by the vote of 1024 of its points rather than\n"
+    "                     512 (a model file of version 3), for a descriptor 1.6 times as slow\n";
 
 double
 physicalMemoryGb ()

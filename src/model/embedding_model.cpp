@@ -14,20 +14,30 @@ namespace symmatch {
 namespace {
 
 /** \brief Per row of embeddings (unit length), the largest product with a row of reference:
- * |e - r|^2 = 2 - 2 e.r, least where the product is greatest. The reference is taken in
- * blocks, so that the products stay in cache.
+ * |e - r|^2 = 2 - 2 e.r, least where the product is greatest. Blocks of rows are spread over
+ * threads, and each takes the reference in blocks, so that a block of products (reference
+ * rows by embedding rows, a column per embedding) stays in cache and its maxima are
+ * contiguous.
  */
 Eigen::VectorXf
-nearestProducts (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, const Eigen::MatrixXf& reference)
+nearestProducts (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, const Eigen::MatrixXf& reference, int threads)
 {
-  constexpr Eigen::Index block = 512;
-  Eigen::VectorXf best = Eigen::VectorXf::Constant (embeddings.rows (), -2.0f);
-  Eigen::MatrixXf products;
-  for (Eigen::Index begin = 0; begin < reference.rows (); begin += block) {
-    const Eigen::Index size = std::min (block, reference.rows () - begin);
-    products.resize (embeddings.rows (), size);
-    multiply (embeddings, reference.middleRows (begin, size).transpose (), products);
-    best = best.cwiseMax (products.rowwise ().maxCoeff ());
+  constexpr Eigen::Index row_block = 128, reference_block = 1024;
+  const Eigen::Index m = embeddings.rows (), blocks = (m + row_block - 1) / row_block;
+  Eigen::VectorXf best = Eigen::VectorXf::Constant (m, -2.0f);
+#pragma omp parallel num_threads(std::max(1, threads))
+  {
+    Eigen::MatrixXf products;
+#pragma omp for schedule(dynamic)
+    for (Eigen::Index block = 0; block < blocks; ++block) {
+      const Eigen::Index start = block * row_block, rows = std::min (row_block, m - start);
+      for (Eigen::Index begin = 0; begin < reference.rows (); begin += reference_block) {
+        const Eigen::Index size = std::min (reference_block, reference.rows () - begin);
+        products.resize (size, rows);
+        multiply (reference.middleRows (begin, size), embeddings.middleRows (start, rows).transpose (), products);
+        best.segment (start, rows) = best.segment (start, rows).cwiseMax (products.colwise ().maxCoeff ().transpose ());
+      }
+    }
   }
   return best;
 }
@@ -35,16 +45,16 @@ nearestProducts (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, const Eige
 }  // namespace
 
 float
-EmbeddingModel::frameScore (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const
+EmbeddingModel::frameScore (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, int threads) const
 {
-  return (2.0f - 2.0f * nearestProducts (embeddings, reference_).array ()).mean ();
+  return (2.0f - 2.0f * nearestProducts (embeddings, reference_, threads).array ()).mean ();
 }
 
 float
-EmbeddingModel::frameVote (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const
+EmbeddingModel::frameVote (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, int threads) const
 {
-  const Eigen::VectorXf right = nearestProducts (embeddings, reference_);
-  const Eigen::VectorXf turned = nearestProducts (embeddings, turned_reference_);
+  const Eigen::VectorXf right = nearestProducts (embeddings, reference_, threads);
+  const Eigen::VectorXf turned = nearestProducts (embeddings, turned_reference_, threads);
   return float ((turned.array () > right.array ()).count ()) / float (std::max<Eigen::Index> (1, embeddings.rows ()));
 }
 
@@ -60,18 +70,19 @@ EmbeddingModel::embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding
     candidates.front ().rotation.setIdentity ();
   else if (candidates.size () > 1) {
     const int k = getEmbeddingSize ();
-    const bool vote = choice == FrameChoice::VOTE;
     if (reference_.rows () == 0 || reference_.cols () != k) {
       PCL_ERROR ("[pcl::symmatch::EmbeddingModel::embed] the model chooses frames but has no reference embeddings\n");
       return false;
     }
-    if (vote && (turned_reference_.rows () == 0 || turned_reference_.cols () != k)) {
+    const bool can_vote = turned_reference_.rows () > 0 && turned_reference_.cols () == k;
+    if (choice == FrameChoice::VOTE && !can_vote) {
       PCL_ERROR ("[pcl::symmatch::EmbeddingModel::embed] the model has no turned reference to vote with (a model file "
                  "of version 2: pcl_symmatch_train -reference_only remakes it)\n");
       return false;
     }
-    // Scores of the candidates on m points drawn by a fixed seed, all turns in one batch (its
-    // products are larger than one small cloud's); false if they cannot be embedded.
+    // Scores (the vote, or for a model that cannot vote the distance) of the candidates on m
+    // points drawn by a fixed seed, all turns in one batch (its products are larger than one
+    // small cloud's); false if they cannot be embedded.
     const auto score = [&] (const std::vector<std::size_t>& which, int m, std::uint64_t seed, std::vector<float>& out) {
       const int n = int (points.rows ());
       Random random (seed);
@@ -90,22 +101,25 @@ EmbeddingModel::embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding
       out.clear ();
       for (std::size_t c = 0; c < which.size (); ++c) {
         const auto rows = batch_embedding.middleRows (Eigen::Index (c) * size, size);
-        out.push_back (vote ? frameVote (rows) : frameScore (rows));
+        out.push_back (can_vote ? frameVote (rows, threads) : frameScore (rows, threads));
       }
       return true;
     };
     std::vector<std::size_t> order (candidates.size ());
     std::iota (order.begin (), order.end (), 0);
     std::vector<float> scores;
-    if (!score (order, vote ? frame_vote_points : frame_choice_points, 0, scores))
+    const int m = !can_vote                     ? frame_distance_points
+                  : choice == FrameChoice::VOTE ? frame_vote_points
+                                                : frame_choice_points;
+    if (!score (order, m, 0, scores))
       return false;
-    // Stable: of equal votes, the first turn.
+    // Stable: of equal scores, the first turn.
     std::stable_sort (order.begin (), order.end (),
                       [&] (std::size_t a, std::size_t b) { return scores[a] < scores[b]; });
     chosen = order[0];
-    if (!vote && scores[order[1]] < frame_choice_margin * scores[order[0]]) {
+    if (!can_vote && scores[order[1]] < frame_distance_margin * scores[order[0]]) {
       const std::vector<std::size_t> close = {order[0], order[1]};
-      if (!score (close, frame_choice_recount, 1, scores))
+      if (!score (close, frame_distance_recount, 1, scores))
         return false;
       chosen = scores[1] < scores[0] ? order[1] : order[0];
     }

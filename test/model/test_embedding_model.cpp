@@ -179,21 +179,25 @@ TEST (EmbeddingModel, PrincipalFrameDescriptorsIgnoreRotation)
 {
   const SyntheticFigure figure (FigureProportions (), 400, 3);
   const Eigen::MatrixXf points = figure.computePoints (FigurePose::randomPose (4));
-  const EmbeddingModel model = principalModel (points, 0);
-  Eigen::MatrixXf a;
-  InputTransform used;
-  ASSERT_TRUE (model.embed (points, a, 2, &used));
-  for (const Eigen::Vector3d axis :
-       {Eigen::Vector3d (0, 1, 0), Eigen::Vector3d (1, 2, 3), Eigen::Vector3d (-2, 0, 1)}) {
-    const Eigen::Matrix3f rotation = turnedBy (2.0, axis);
-    const Eigen::MatrixXf moved = ((points * rotation.transpose () * 40.0f).rowwise () + Eigen::RowVector3f (5, 6, -7));
-    Eigen::MatrixXf b;
-    InputTransform moved_used;
-    ASSERT_TRUE (model.embed (moved, b, 2, &moved_used));
-    EXPECT_LT ((a - b).cwiseAbs ().maxCoeff (), 1e-3f);
-    // The frame used turned with the cloud: it brings both to the same coordinates.
-    EXPECT_LT ((used.apply (points) - moved_used.apply (moved)).cwiseAbs ().maxCoeff (), 1e-3f);
-    EXPECT_NEAR (moved_used.rotation.determinant (), 1.0, 1e-9);
+  // By the vote, and by the distance for a model without a turned reference.
+  for (const bool turned : {true, false}) {
+    const EmbeddingModel model = principalModel (points, 0, turned);
+    Eigen::MatrixXf a;
+    InputTransform used;
+    ASSERT_TRUE (model.embed (points, a, 2, &used));
+    for (const Eigen::Vector3d axis :
+         {Eigen::Vector3d (0, 1, 0), Eigen::Vector3d (1, 2, 3), Eigen::Vector3d (-2, 0, 1)}) {
+      const Eigen::Matrix3f rotation = turnedBy (2.0, axis);
+      const Eigen::MatrixXf moved =
+          ((points * rotation.transpose () * 40.0f).rowwise () + Eigen::RowVector3f (5, 6, -7));
+      Eigen::MatrixXf b;
+      InputTransform moved_used;
+      ASSERT_TRUE (model.embed (moved, b, 2, &moved_used));
+      EXPECT_LT ((a - b).cwiseAbs ().maxCoeff (), 1e-3f);
+      // The frame used turned with the cloud: it brings both to the same coordinates.
+      EXPECT_LT ((used.apply (points) - moved_used.apply (moved)).cwiseAbs ().maxCoeff (), 1e-3f);
+      EXPECT_NEAR (moved_used.rotation.determinant (), 1.0, 1e-9);
+    }
   }
 }
 
@@ -205,17 +209,20 @@ TEST (EmbeddingModel, ChoosesTheFrameItsReferenceWasMadeIn)
   normalization.mode = InputNormalization::Mode::PRINCIPAL_FRAME;
   std::vector<InputTransform> candidates;
   ASSERT_TRUE (normalization.candidates (points, candidates));
-  // By the distance to the reference, and by the vote of the points between the reference
-  // and the turned one.
-  for (FrameChoice choice : {FrameChoice::CHOOSE, FrameChoice::VOTE})
-    for (std::size_t turn : {0u, 3u, 6u}) {
-      const EmbeddingModel model = principalModel (points, turn, true);
-      Eigen::MatrixXf embedding;
-      InputTransform used;
-      ASSERT_TRUE (model.embed (points, embedding, 1, &used, choice));
-      EXPECT_EQ (used.rotation, candidates[turn].rotation)
-          << "turn " << turn << (choice == FrameChoice::VOTE ? ", voting" : "");
-    }
+  // By the vote of the points between the reference and the turned one, on few points or
+  // more, and for a model without a turned reference by the distance to the reference.
+  for (const bool turned : {true, false})
+    for (FrameChoice choice : {FrameChoice::CHOOSE, FrameChoice::VOTE})
+      for (std::size_t turn : {0u, 3u, 6u}) {
+        if (!turned && choice == FrameChoice::VOTE)
+          continue;
+        const EmbeddingModel model = principalModel (points, turn, turned);
+        Eigen::MatrixXf embedding;
+        InputTransform used;
+        ASSERT_TRUE (model.embed (points, embedding, 1, &used, choice));
+        EXPECT_EQ (used.rotation, candidates[turn].rotation)
+            << "turn " << turn << (choice == FrameChoice::VOTE ? ", voting" : "") << (turned ? "" : ", by distance");
+      }
   // A model without a turned reference (format version 2) cannot vote.
   Eigen::MatrixXf embedding;
   EXPECT_FALSE (principalModel (points, 0).embed (points, embedding, 1, nullptr, FrameChoice::VOTE));
@@ -236,6 +243,36 @@ TEST (EmbeddingModel, FrameScoreIsTheShareOfPointsNearerATurnedReference)
   // The score: the mean squared distance to the nearest reference row.
   EXPECT_NEAR (model.frameScore (right), 0.0f, 1e-5f);
   EXPECT_GT (model.frameScore (turned), 0.0f);
+}
+
+TEST (EmbeddingModel, FrameScoresAreThoseOfABruteForceSearchOnAnyThreadCount)
+{
+  // More rows than one block of embeddings and of the reference, so that both are split
+  // and the blocks shared among threads.
+  Random random (7);
+  const auto unitRows = [&random] (Eigen::Index rows) {
+    Eigen::MatrixXf out (rows, 8);
+    for (Eigen::Index i = 0; i < out.size (); ++i)
+      out.data ()[i] = float (random.uniform () - 0.5);
+    out.rowwise ().normalize ();
+    return out;
+  };
+  EmbeddingModel model = smallModel ();
+  model.setReference (unitRows (2500));
+  model.setTurnedReference (unitRows (7000));
+  const Eigen::MatrixXf embeddings = unitRows (300);
+  int turned_votes = 0;
+  double distance = 0.0;
+  for (Eigen::Index i = 0; i < embeddings.rows (); ++i) {
+    const float right = (model.getReference () * embeddings.row (i).transpose ()).maxCoeff ();
+    const float turned = (model.getTurnedReference () * embeddings.row (i).transpose ()).maxCoeff ();
+    turned_votes += turned > right;
+    distance += 2.0 - 2.0 * double (right);
+  }
+  for (const int threads : {1, 2, 3}) {
+    EXPECT_FLOAT_EQ (model.frameVote (embeddings, threads), float (turned_votes) / 300.0f) << threads << " threads";
+    EXPECT_NEAR (model.frameScore (embeddings, threads), distance / 300.0, 1e-5) << threads << " threads";
+  }
 }
 
 TEST (EmbeddingModel, InputAxesKeepTheCloudsOwnFrame)

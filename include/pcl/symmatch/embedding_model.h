@@ -10,32 +10,38 @@
 namespace pcl {
 namespace symmatch {
 
-/** \brief Points of a cloud whose embeddings choose its frame (EmbeddingModel::embed). */
-constexpr int frame_choice_points = 128;
-/** \brief When the second best frame scores within this factor of the best, the two are
- * scored again on frame_choice_recount points (EmbeddingModel::embed).
+/** \brief Points of a cloud whose vote chooses its frame (FrameChoice::CHOOSE): on FAUST-R
+ * training shapes, whole, cut, holed, resampled, mirrored and turned, 512 points chose the
+ * turns that 1024 did (frame_vote_points), wrong for 7 of 655 inputs, where 256 chose 16
+ * wrong and the distance to the reference 34 (doc/experiments.md, 2026-12-22).
  */
-constexpr float frame_choice_margin = 1.5f;
-constexpr int frame_choice_recount = 512;
-/** \brief Points of a cloud that vote on its frame (FrameChoice::VOTE): with 256 the vote
+constexpr int frame_choice_points = 512;
+/** \brief Points of a cloud that vote on its frame with FrameChoice::VOTE: with 256 the vote
  * chose wrong turns for other people's bodies (SCAPE-A 430.9 against 261.0 with 1024) and
  * for unevenly sampled ones (75.7 against 32.8) (doc/experiments.md, 2026-12-21).
  */
 constexpr int frame_vote_points = 1024;
+/** \brief For a model without a turned reference (format version 2), which chooses by the
+ * distance to the reference instead of the vote: the points each turn is scored on, and when
+ * the second best scores within frame_distance_margin of the best, the points the two are
+ * scored again on, so that a close call costs more points but only then.
+ */
+constexpr int frame_distance_points = 128;
+constexpr float frame_distance_margin = 1.5f;
+constexpr int frame_distance_recount = 512;
 
 /** \brief How a model that normalises into the principal frame turns a cloud.
  * \ingroup symmatch
  */
 enum class FrameChoice
 {
-  /** of the principal frame's turns, the one whose embeddings lie nearest to the reference:
-   * a cloud in any rotation */
-  CHOOSE,
   /** of the principal frame's turns, the one whose points vote most for a frame the network
-   * knows (EmbeddingModel::frameVote; a model with a turned reference, format version 3):
-   * right more often than CHOOSE on partial bodies (FAUST-R cut by a plane 218.4 against
-   * 274.1 for the default model, holed 87.7 against 136.6; doc/benchmarks.md), at about ten
-   * times the cost of the cloud's own embedding */
+   * knows (EmbeddingModel::frameVote), on frame_choice_points points. A model without a
+   * turned reference (format version 2) takes the turn whose embeddings lie nearest to the
+   * reference (frameScore) instead. For a cloud in any rotation. */
+  CHOOSE,
+  /** the vote of CHOOSE on frame_vote_points points, for a descriptor about 1.6 times as
+   * slow (doc/benchmarks.md); needs a turned reference (format version 3) */
   VOTE,
   /** the cloud's own axes, centred and scaled as in the principal frame: for clouds already
    * standing as the model's first training shape stood (for the FAUST models: y up, x
@@ -127,7 +133,7 @@ public:
    * does not.
    */
   float
-  frameScore (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const;
+  frameScore (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, int threads = 1) const;
 
   /** \brief The vote of embeddings (m x k) against a frame: the fraction of rows whose
    * nearest row among the reference and the turned reference is a turned one, lower being
@@ -136,19 +142,17 @@ public:
    * side than to the other. Needs a turned reference.
    */
   float
-  frameVote (const Eigen::Ref<const Eigen::MatrixXf>& embeddings) const;
+  frameVote (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, int threads = 1) const;
 
   /** \brief Normalises one cloud (n x 3, any position, scale and, for PRINCIPAL_FRAME, any
    * rotation) and embeds it: n x k rows of unit length. For PRINCIPAL_FRAME the candidates of
-   * the normalisation are each tried on frame_choice_points of the points (drawn by a fixed
-   * seed, so a cloud always gets the same frame, all candidates in one batch) and the one
-   * of least frameScore is kept; when the runner-up is within frame_choice_margin of it, the
-   * two are scored again on frame_choice_recount points, so that a close call costs more
-   * points but only then. With FrameChoice::VOTE they are tried on frame_vote_points and the
-   * one of least frameVote is kept, the first of equal ones. With FrameChoice::INPUT_AXES the cloud keeps its own axes
-   * instead (the other normalisations always do). Writes the transform used to transform when given. Returns false
-   * (PCL_ERROR) on an empty, degenerate or non-finite cloud, or a PRINCIPAL_FRAME model without a reference
-   * (for VOTE, without a turned reference).
+   * the normalisation are scored as choice says (FrameChoice), each round on points drawn by
+   * a fixed seed, so that a cloud always gets the same frame, and with all candidates in one
+   * batch; of equal scores the earlier turn wins. With FrameChoice::INPUT_AXES the cloud
+   * keeps its own axes instead (the other normalisations always do). Writes the transform
+   * used to transform when given. Returns false (PCL_ERROR) on an empty, degenerate or
+   * non-finite cloud, or a PRINCIPAL_FRAME model without a reference (for VOTE, without a
+   * turned reference).
    */
   bool
   embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding, int threads = 1,
