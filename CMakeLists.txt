@@ -44,7 +44,7 @@ include(CMakePackageConfigHelpers)
 
 # The models the apps use by default, one for matching and one for symmetry maps (today the
 # same model; models/README.md says which data trained them).
-set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup_likelihood_mirror_principal_partial_turn.model)
+set(SYMMATCH_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/models/faust_r_sup_likelihood_mirror_principal_partial_local_turn.model)
 set(SYMMATCH_SYMMETRY_MODEL ${SYMMATCH_DEFAULT_MODEL})
 set(SYMMATCH_MODEL_DIR ${CMAKE_INSTALL_DATADIR}/pcl_symmatch/models)
 # Installs source as the model called name and sets from_libdir_var to its path relative to
@@ -66,11 +66,12 @@ install(TARGETS pcl_symmatch pcl_symmatch_kernels EXPORT pcl_symmatchTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-# Beside the two defaults: the default before partial training (whole bodies in any frame),
-# the two defaults for upright bodies before the principal frame, the models trained with the
-# paper's L_NN, the one trained without symmetry ground truth (table 1's sup and unsup) and
-# the one trained on turned bodies (SCAPE-A).
-install(FILES models/faust_r_sup_likelihood_mirror_principal.model
+# Beside the two defaults: the default before local support, the one before partial training
+# (whole bodies in any frame), the two defaults for upright bodies before the principal frame,
+# the models trained with the paper's L_NN, the one trained without symmetry ground truth
+# (table 1's sup and unsup) and the one trained on turned bodies (SCAPE-A).
+install(FILES models/faust_r_sup_likelihood_mirror_principal_partial_turn.model
+  models/faust_r_sup_likelihood_mirror_principal.model
   models/faust_r_sup_likelihood.model models/faust_r_sup_likelihood_mirror.model models/faust_r_sup.model
   models/faust_r_sup_mirror.model models/faust_r_unsup.model models/scape_a_nn_rot.model
   DESTINATION ${SYMMATCH_MODEL_DIR})
