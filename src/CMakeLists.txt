@@ -1,6 +1,7 @@
-# The dense matrix products and the local support's inner loop, built for this CPU in a library
-# of their own that exports raw-pointer entry points only (kernels/gemm.h says why).
-add_library(pcl_symmatch_kernels SHARED kernels/gemm.cpp kernels/support_update.cpp)
+# The dense matrix products, the nearest-row searches and the local support's inner loop,
+# built for this CPU in a library of their own that exports raw-pointer entry points only
+# (kernels/gemm.h says why).
+add_library(pcl_symmatch_kernels SHARED kernels/gemm.cpp kernels/support_update.cpp kernels/best_products.cpp)
 target_include_directories(pcl_symmatch_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcl_symmatch_kernels PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
 set_target_properties(pcl_symmatch_kernels PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON

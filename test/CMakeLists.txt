@@ -12,7 +12,7 @@ set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_gemm test_w
 # apps/ holds the suites of the programs. Each links the library and what support/ (the
 # suites' helpers) and the private headers need.
 set(SYMMATCH_TEST_SUITES
-  common/test_checksum common/test_whole_file common/test_file_extension kernels/test_gemm
+  common/test_checksum common/test_whole_file common/test_file_extension kernels/test_gemm kernels/test_best_products
   nn/test_layers nn/test_soft_map nn/test_losses nn/test_point_net nn/test_principal_frame nn/test_local_support
   model/test_embedding_model model/test_model_file
   features/test_point_types features/test_embedding_estimation features/test_embedding_correspondence_estimation

@@ -1,5 +1,5 @@
 #include "common/random.h"
-#include "kernels/gemm.h"
+#include "kernels/best_products.h"
 #include <pcl/symmatch/embedding_model.h>
 
 #include <pcl/console/print.h>
@@ -11,50 +11,20 @@
 namespace pcl {
 namespace symmatch {
 
-namespace {
-
-/** \brief Per row of embeddings (unit length), the largest product with a row of reference:
- * |e - r|^2 = 2 - 2 e.r, least where the product is greatest. Blocks of rows are spread over
- * threads, and each takes the reference in blocks, so that a block of products (reference
- * rows by embedding rows, a column per embedding) stays in cache and its maxima are
- * contiguous.
- */
-Eigen::VectorXf
-nearestProducts (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, const Eigen::MatrixXf& reference, int threads)
-{
-  constexpr Eigen::Index row_block = 128, reference_block = 1024;
-  const Eigen::Index m = embeddings.rows (), blocks = (m + row_block - 1) / row_block;
-  Eigen::VectorXf best = Eigen::VectorXf::Constant (m, -2.0f);
-#pragma omp parallel num_threads(std::max(1, threads))
-  {
-    Eigen::MatrixXf products;
-#pragma omp for schedule(dynamic)
-    for (Eigen::Index block = 0; block < blocks; ++block) {
-      const Eigen::Index start = block * row_block, rows = std::min (row_block, m - start);
-      for (Eigen::Index begin = 0; begin < reference.rows (); begin += reference_block) {
-        const Eigen::Index size = std::min (reference_block, reference.rows () - begin);
-        products.resize (size, rows);
-        multiply (reference.middleRows (begin, size), embeddings.middleRows (start, rows).transpose (), products);
-        best.segment (start, rows) = best.segment (start, rows).cwiseMax (products.colwise ().maxCoeff ().transpose ());
-      }
-    }
-  }
-  return best;
-}
-
-}  // namespace
-
 float
 EmbeddingModel::frameScore (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, int threads) const
 {
-  return (2.0f - 2.0f * nearestProducts (embeddings, reference_, threads).array ()).mean ();
+  Eigen::VectorXf nearest;
+  bestProducts (embeddings, reference_, nullptr, nearest, nullptr, threads);
+  return (2.0f - 2.0f * nearest.array ()).mean ();
 }
 
 float
 EmbeddingModel::frameVote (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, int threads) const
 {
-  const Eigen::VectorXf right = nearestProducts (embeddings, reference_, threads);
-  const Eigen::VectorXf turned = nearestProducts (embeddings, turned_reference_, threads);
+  Eigen::VectorXf right, turned;
+  bestProducts (embeddings, reference_, nullptr, right, nullptr, threads);
+  bestProducts (embeddings, turned_reference_, nullptr, turned, nullptr, threads);
   return float ((turned.array () > right.array ()).count ()) / float (std::max<Eigen::Index> (1, embeddings.rows ()));
 }
 
