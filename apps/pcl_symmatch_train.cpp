@@ -76,6 +76,10 @@ printUsage (const char* program)
               "                        not with -frame principal)\n"
               "  -mirror F             probability that a cloud is its shape's mirror image, its ground\n"
               "                        truth carried over by the symmetry (needs it; default 0: off)\n"
+              "  -mirror_truth S       symmetry (default: the dataset's symmetry ground truth) or nearest:\n"
+              "                        the shapes' mirror-nearest vertices, agreed on by all of them through\n"
+              "                        their rows, no symmetry file read (for data without symmetry ground\n"
+              "                        truth; not with sup or nn_nnsym; doc/training.md)\n"
               "  -partial F            probability that a pair's first cloud is a partial shape (cut by\n"
               "                        one or two planes, or holed by balls; default 0: off)\n"
               "  -turn F               weight of the turn loss (default 0: off; with -frame principal): each\n"
@@ -152,6 +156,7 @@ readSettings (int argc, char** argv, Settings& settings)
                                 "-rotation",
                                 "-frame",
                                 "-mirror",
+                                "-mirror_truth",
                                 "-partial",
                                 "-turn",
                                 "-turn_margin",
@@ -178,13 +183,14 @@ readSettings (int argc, char** argv, Settings& settings)
                                ? run.output.substr (0, run.output.size () - 6)
                                : run.output;
   std::string objective = "sup", nn_loss = "position", subsampling = "random", schedule = "constant", init_path,
-              frame = "centroid";
+              frame = "centroid", mirror_truth = "symmetry";
   run.checkpoint = stem + ".checkpoint";
   run.log = stem + ".csv";
   run.plot_prefix = stem;
   parse_argument (argc, argv, "-objective", objective);
   parse_argument (argc, argv, "-nn_loss", nn_loss);
   parse_argument (argc, argv, "-subsampling", subsampling);
+  parse_argument (argc, argv, "-mirror_truth", mirror_truth);
   parse_argument (argc, argv, "-schedule", schedule);
   parse_argument (argc, argv, "-checkpoint", run.checkpoint);
   parse_argument (argc, argv, "-log", run.log);
@@ -208,6 +214,10 @@ readSettings (int argc, char** argv, Settings& settings)
       frame == "principal" ? InputNormalization::Mode::PRINCIPAL_FRAME : InputNormalization::Mode::CENTROID_RMS;
   if (!parseSubsampling (subsampling, options.augmentation.subsampling)) {
     print_error ("unknown subsampling '%s' (random, farthest or surface)\n", subsampling.c_str ());
+    return 1;
+  }
+  if (!parseMirrorTruth (mirror_truth, options.augmentation.mirror_truth)) {
+    print_error ("unknown mirror_truth '%s' (symmetry or nearest)\n", mirror_truth.c_str ());
     return 1;
   }
   options.loss.gamma = defaultGamma (options.loss.objective);
@@ -288,15 +298,16 @@ readSettings (int argc, char** argv, Settings& settings)
 }
 
 /** \brief The training shapes, and the last validation_shapes of the split held out; the
- * timer starts once the dataset is found.
+ * timer starts once the dataset is found. Without symmetry, no symmetry file is read.
  */
 bool
-loadShapes (int argc, char** argv, int validation_shapes, pcl::console::TicToc& timer, DatasetDescription& dataset,
-            std::vector<TrainingShape>& training, std::vector<DatasetShape>& held_out)
+loadShapes (int argc, char** argv, int validation_shapes, bool symmetry, pcl::console::TicToc& timer,
+            DatasetDescription& dataset, std::vector<TrainingShape>& training, std::vector<DatasetShape>& held_out)
 {
   std::string dataset_name, error;
   if (!program::readDataset (argc, argv, {}, dataset_name, dataset))
     return false;
+  dataset.has_symmetry = dataset.has_symmetry && symmetry;
   if (dataset.train.size () < std::size_t (validation_shapes) + 2) {
     print_error ("%s has %zu training shapes: too few to hold out %d for validation\n", dataset.name.c_str (),
                  dataset.train.size (), validation_shapes);
@@ -363,7 +374,8 @@ main (int argc, char** argv)
   DatasetDescription dataset;
   std::vector<TrainingShape> training;
   std::vector<DatasetShape> held_out;
-  if (!loadShapes (argc, argv, settings.validation_shapes, timer, dataset, training, held_out))
+  if (!loadShapes (argc, argv, settings.validation_shapes, options.augmentation.mirror_truth == MirrorTruth::SYMMETRY,
+                   timer, dataset, training, held_out))
     return 1;
   std::string error;
   Trainer trainer (options, settings.config, trainingNormalization (settings.frame));

@@ -35,6 +35,24 @@ subsamplingName (Subsampling s)
 }
 
 bool
+parseMirrorTruth (const std::string& name, MirrorTruth& out)
+{
+  if (name == "symmetry")
+    out = MirrorTruth::SYMMETRY;
+  else if (name == "nearest")
+    out = MirrorTruth::NEAREST;
+  else
+    return false;
+  return true;
+}
+
+const char*
+mirrorTruthName (MirrorTruth t)
+{
+  return t == MirrorTruth::NEAREST ? "nearest" : "symmetry";
+}
+
+bool
 checkAugmentation (const AugmentationOptions& options, std::string& error)
 {
   if (!std::isfinite (options.noise) || options.noise < 0) {
@@ -67,6 +85,10 @@ checkAugmentation (const AugmentationOptions& options, std::string& error)
   }
   if (options.uneven > 0 && options.subsampling != Subsampling::SURFACE) {
     error = "uneven density needs surface subsampling";
+    return false;
+  }
+  if (options.mirror_truth == MirrorTruth::NEAREST && options.mirror == 0) {
+    error = "the mirror-nearest truth is for mirrored clouds, and the mirror probability is 0";
     return false;
   }
   return true;

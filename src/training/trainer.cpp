@@ -70,6 +70,7 @@ TrainerOptions::describe () const
          ", noise " + formatNumber (augmentation.noise) + ", outliers " + formatNumber (augmentation.outliers) +
          ", scale " + formatNumber (augmentation.scale) + ", rotation " + formatNumber (augmentation.rotation) +
          ", mirror " + formatNumber (augmentation.mirror) +
+         (augmentation.mirror_truth == MirrorTruth::NEAREST ? std::string (", mirror_truth nearest") : "") +
          (augmentation.partial > 0 ? ", partial " + formatNumber (augmentation.partial) : "") +
          (loss.turn_weight > 0
               ? ", turn " + formatNumber (loss.turn_weight) + ", turn_margin " + formatNumber (loss.turn_margin)
@@ -99,6 +100,13 @@ TrainerOptions::check (std::string& error) const
   }
   if (threads < 0) {
     error = "threads must be 0 (all cores) or more";
+    return false;
+  }
+  if (augmentation.mirror_truth == MirrorTruth::NEAREST &&
+      (loss.objective == Objective::SUP || loss.objective == Objective::NN_NNSYM)) {
+    error = std::string ("the mirror-nearest truth stands in for symmetry ground truth in mirrored clouds only, and "
+                         "objective ") +
+            objectiveName (loss.objective) + " needs the ground truth itself";
     return false;
   }
   return checkAugmentation (augmentation, error);
@@ -151,6 +159,11 @@ Trainer::setShapes (std::vector<TrainingShape> shapes, std::string& error)
     error = "training needs at least 2 shapes, got " + std::to_string (shapes.size ());
     return false;
   }
+  orientTrainingShapes (shapes);
+  // The mirror reflects x of the model's input: the principal frame is turned as the shape's
+  // orientation says, the centroid frame keeps the data's own axes.
+  if (options_.augmentation.mirror_truth == MirrorTruth::NEAREST)
+    voteMirrorSymmetry (shapes, model_.getNormalization ().mode == InputNormalization::Mode::PRINCIPAL_FRAME);
   if (needsSymmetry () || options_.augmentation.mirror > 0)
     for (const TrainingShape& shape : shapes)
       if (shape.symmetric_vertex.size () != shape.vertices.size ()) {
@@ -176,7 +189,6 @@ Trainer::setShapes (std::vector<TrainingShape> shapes, std::string& error)
     return false;
   }
   shapes_ = std::move (shapes);
-  orientTrainingShapes (shapes_);
   reference_current_ = false;
   return true;
 }

@@ -13,7 +13,7 @@ namespace {
 
 /** The reason why shape cannot give a pair (empty when it can). */
 std::string
-shapeProblem (const TrainingShape& shape, int points, bool with_symmetry)
+shapeProblem (const TrainingShape& shape, int points, bool with_symmetry, bool mirroring)
 {
   const std::string where = "shape '" + shape.name + "': ";
   const int n = int (shape.vertices.size ());
@@ -34,12 +34,14 @@ shapeProblem (const TrainingShape& shape, int points, bool with_symmetry)
     if (shape.row_vertex[r] < 0 || shape.row_vertex[r] >= n)
       return where + "row " + std::to_string (r) + " names vertex " + std::to_string (shape.row_vertex[r]) + " of " +
              std::to_string (n);
-  if (!with_symmetry)
+  if (!with_symmetry && !mirroring)
     return {};
   if (shape.symmetric_vertex.size () != shape.vertices.size ())
     return where + "symmetry (or mirror augmentation) asked for, but the shape has no symmetric vertices";
+  // Mirrored clouds alone can do without a vertex's symmetric one (-1: no partner).
+  const int lowest = with_symmetry ? 0 : -1;
   for (int v = 0; v < n; ++v)
-    if (shape.symmetric_vertex[v] < 0 || shape.symmetric_vertex[v] >= n)
+    if (shape.symmetric_vertex[v] < lowest || shape.symmetric_vertex[v] >= n)
       return where + "vertex " + std::to_string (v) + " has symmetric vertex " +
              std::to_string (shape.symmetric_vertex[v]) + " of " + std::to_string (n);
   return {};
@@ -212,7 +214,7 @@ makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, co
   for (const TrainingShape* shape : {&x, &y}) {
     // Points on a surface are not its vertices: any number of them may be drawn.
     const bool on_surface = augmentation.subsampling == Subsampling::SURFACE;
-    error = shapeProblem (*shape, on_surface ? 0 : points, with_symmetry || mirroring);
+    error = shapeProblem (*shape, on_surface ? 0 : points, with_symmetry, mirroring);
     if (!error.empty ())
       return false;
   }
@@ -244,10 +246,12 @@ makeTrainingPair (const TrainingShape& x, const TrainingShape& y, int points, co
   TrainingPair<float> result;
   result.map_xy.resize (sx.size ());
   for (std::size_t k = 0; k < sx.size (); ++k) {
-    // In a mirror image every vertex stands where its symmetric vertex stood, and takes its part.
+    // In a mirror image every vertex stands where its symmetric vertex stood, and takes its
+    // part; a vertex without one leaves its point without a partner.
     const int part = mirror_x ? x.symmetric_vertex[sx[k]] : sx[k];
-    const int image = correspondingVertex (x, y, part);
-    result.map_xy[k] = sampled_y.nearest (mirror_y ? y.symmetric_vertex[image] : image);
+    const int image = part < 0 ? -1 : correspondingVertex (x, y, part);
+    const int target = mirror_y && image >= 0 ? y.symmetric_vertex[image] : image;
+    result.map_xy[k] = target < 0 ? -1 : sampled_y.nearest (target);
   }
   if (with_symmetry) {
     result.sym_x.resize (sx.size ());

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace pcl {
@@ -95,6 +96,135 @@ makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& e
       out.symmetric_vertex[v] = shape.symmetry_rows[out.row_of_vertex[v]];
   }
   return true;
+}
+
+std::vector<int>
+mirrorNearestSymmetry (const TrainingShape& shape, const Eigen::Matrix3d& rotation)
+{
+  const std::size_t n = shape.vertices.size ();
+  std::vector<int> symmetric (n, -1);
+  if (n == 0)
+    return symmetric;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero ();
+  for (const auto& p : shape.vertices)
+    centroid += rotation * p.getVector3fMap ().cast<double> ();
+  centroid /= double (n);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr turned (new pcl::PointCloud<pcl::PointXYZ>);
+  turned->resize (n);
+  for (std::size_t v = 0; v < n; ++v)
+    (*turned)[v].getVector3fMap () =
+        (rotation * shape.vertices[v].getVector3fMap ().cast<double> () - centroid).cast<float> ();
+
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud (turned);
+  // The mean distance to the nearest other vertex sets how far an image may be from its vertex.
+  std::vector<int> found (2);
+  std::vector<float> squared (2);
+  double spacing = 0;
+  std::size_t counted = 0;
+  for (std::size_t v = 0; v < n; ++v)
+    if (tree.nearestKSearch ((*turned)[v], 2, found, squared) == 2) {
+      spacing += std::sqrt (double (squared[1]));
+      ++counted;
+    }
+  if (counted == 0)
+    return symmetric;
+  const double limit = 2.0 * spacing / double (counted);
+
+  std::vector<int> image_nearest (n);
+  std::vector<double> image_distance (n);
+  for (std::size_t v = 0; v < n; ++v) {
+    pcl::PointXYZ image = (*turned)[v];
+    image.x = -image.x;
+    tree.nearestKSearch (image, 1, found, squared);
+    image_nearest[v] = found[0];
+    image_distance[v] = std::sqrt (double (squared[0]));
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    const int u = image_nearest[v];
+    if (image_nearest[std::size_t (u)] == int (v) && image_distance[v] <= limit)
+      symmetric[v] = u;
+  }
+  return symmetric;
+}
+
+void
+voteMirrorSymmetry (std::vector<TrainingShape>& shapes, bool oriented)
+{
+  if (shapes.empty ())
+    return;
+  const TrainingShape& reference = shapes[0];
+  const std::size_t rows = reference.row_vertex.size ();
+  // votes[r]: the rows the shapes' own symmetries give row r.
+  std::vector<std::vector<int>> votes (rows);
+  std::vector<std::vector<int>> own (shapes.size ());
+  std::size_t voters = 0;
+  for (std::size_t s = 0; s < shapes.size (); ++s) {
+    const TrainingShape& shape = shapes[s];
+    own[s] = mirrorNearestSymmetry (shape, oriented ? shape.orientation : Eigen::Matrix3d::Identity ());
+    if (shape.row_vertex.size () != rows)
+      continue;
+    ++voters;
+    for (std::size_t r = 0; r < rows; ++r) {
+      const int partner = own[s][std::size_t (shape.row_vertex[r])];
+      if (partner >= 0)
+        votes[r].push_back (shape.row_of_vertex[std::size_t (partner)]);
+    }
+  }
+  const auto at = [&] (int row) {
+    return reference.vertices[std::size_t (reference.row_vertex[std::size_t (row)])].getVector3fMap ();
+  };
+  double spacing = 0;
+  for (std::size_t v = 0; v < reference.vertices.size (); ++v) {
+    const int nearest =
+        reference.neighbours.empty () ? -1 : reference.neighbours[v * std::size_t (training_shape_neighbours)];
+    if (nearest >= 0)
+      spacing += double (
+          (reference.vertices[v].getVector3fMap () - reference.vertices[std::size_t (nearest)].getVector3fMap ())
+              .norm ());
+  }
+  const float radius = float (2.0 * spacing / double (std::max<std::size_t> (1, reference.vertices.size ())));
+  std::vector<int> symmetric_row (rows, -1);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::vector<int>& candidates = votes[r];
+    double best_sum = std::numeric_limits<double>::infinity ();
+    int medoid = -1;
+    for (int c : candidates) {
+      double sum = 0;
+      for (int d : candidates)
+        sum += double ((at (c) - at (d)).norm ());
+      if (sum < best_sum) {
+        best_sum = sum;
+        medoid = c;
+      }
+    }
+    if (medoid < 0)
+      continue;
+    const auto near = std::count_if (candidates.begin (), candidates.end (),
+                                     [&] (int d) { return (at (medoid) - at (d)).norm () <= radius; });
+    // A majority of the votes cast, and enough of them that a few poses alone do not decide.
+    if (2 * std::size_t (near) > candidates.size () && 10 * std::size_t (near) >= voters)
+      symmetric_row[r] = medoid;
+  }
+  // A symmetry is its own inverse: a row without agreed votes takes the row that chose it.
+  for (std::size_t r = 0; r < rows; ++r) {
+    const int partner = symmetric_row[r];
+    if (partner >= 0 && symmetric_row[std::size_t (partner)] < 0)
+      symmetric_row[std::size_t (partner)] = int (r);
+  }
+  for (std::size_t s = 0; s < shapes.size (); ++s) {
+    TrainingShape& shape = shapes[s];
+    if (shape.row_vertex.size () != rows) {
+      shape.symmetric_vertex = std::move (own[s]);
+      continue;
+    }
+    shape.symmetric_vertex.assign (shape.vertices.size (), -1);
+    for (std::size_t v = 0; v < shape.vertices.size (); ++v) {
+      const int row = symmetric_row[std::size_t (shape.row_of_vertex[v])];
+      if (row >= 0)
+        shape.symmetric_vertex[v] = shape.row_vertex[std::size_t (row)];
+    }
+  }
 }
 
 void

@@ -354,6 +354,7 @@ TEST_F (BadInputSweep, WrongFlagValues)
   expectRefused (TRAIN_APP, "-objective best" + folder + output ("t.model"), "objective");
   expectRefused (TRAIN_APP, "-subsampling grid" + folder + output ("t.model"), "subsampling");
   expectRefused (TRAIN_APP, "-schedule step" + folder + output ("t.model"), "schedule");
+  expectRefused (TRAIN_APP, "-mirror 0.5 -mirror_truth guessed" + folder + output ("t.model"), "mirror_truth");
   expectRefused (TRAIN_SYNTHETIC_APP, "-objective best " + output ("s.model"), "objective");
 }
 

@@ -307,6 +307,14 @@ TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
   expectFailure ("-folder " + folder_ + " -validation_shapes 7 " + path ("d.model"), "too few");
   const std::string poses = test::writePoses (root_, sphere_, triangles_).string ();
   expectFailure ("-folder " + poses + kSmall + " " + path ("d.model"), "needs symmetry");
+  expectFailure (folder + "-mirror 0.5 -mirror_truth guessed " + path ("d.model"), "unknown mirror_truth 'guessed'");
+  expectFailure (folder + "-objective unsup -mirror_truth nearest " + path ("d.model"), "mirror probability is 0");
+  expectFailure (folder + "-mirror 0.5 -mirror_truth nearest " + path ("d.model"), "needs the ground truth itself");
+  // Shapes without symmetry ground truth get mirror images all the same, from their geometry.
+  const test::RunResult mirrored =
+      run ("-folder " + poses + kSmall + " -objective unsup -mirror 0.5 -mirror_truth nearest -iterations 2 " +
+           path ("n.model"));
+  EXPECT_EQ (mirrored.status, 0) << mirrored.errors;
   // A checkpoint of another kind of file is refused, not trusted.
   std::ofstream (path ("e.checkpoint")) << "not a checkpoint at all";
   expectFailure (folder + "-resume " + path ("e.model"), "checksum");

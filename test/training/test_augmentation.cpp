@@ -75,6 +75,19 @@ TEST (Augmentation, SubsamplingNames)
   EXPECT_EQ (out, Subsampling::FARTHEST_POINT);
 }
 
+TEST (Augmentation, MirrorTruthNames)
+{
+  for (const MirrorTruth t : {MirrorTruth::SYMMETRY, MirrorTruth::NEAREST}) {
+    MirrorTruth parsed = t == MirrorTruth::SYMMETRY ? MirrorTruth::NEAREST : MirrorTruth::SYMMETRY;
+    ASSERT_TRUE (parseMirrorTruth (mirrorTruthName (t), parsed));
+    EXPECT_EQ (parsed, t);
+  }
+  EXPECT_STREQ (mirrorTruthName (MirrorTruth::NEAREST), "nearest");
+  MirrorTruth out = MirrorTruth::NEAREST;
+  EXPECT_FALSE (parseMirrorTruth ("geometry", out));
+  EXPECT_EQ (out, MirrorTruth::NEAREST);
+}
+
 TEST (Augmentation, CheckRefusesOutOfRangeStrengths)
 {
   std::string error;

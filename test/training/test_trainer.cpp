@@ -322,6 +322,41 @@ TEST_F (TrainerTest, ObjectivesThatNeedSymmetryRefuseShapesWithoutIt)
   EXPECT_FALSE (empty.step (values, error));
 }
 
+TEST_F (TrainerTest, TheMirrorNearestTruthUsesNoSymmetryGroundTruth)
+{
+  TrainerOptions options = options_;
+  options.loss.objective = Objective::UNSUP;
+  options.loss.gamma = defaultGamma (Objective::UNSUP);
+  options.loss.comm_rows = 32;
+  options.augmentation.mirror = 0.5;
+  options.augmentation.mirror_truth = MirrorTruth::NEAREST;
+  std::string error;
+  ASSERT_TRUE (options.check (error)) << error;
+  EXPECT_NE (options.describe ().find ("mirror_truth nearest"), std::string::npos) << options.describe ();
+  EXPECT_EQ (options_.describe ().find ("mirror_truth"), std::string::npos) << options_.describe ();
+  // Shapes with and without symmetry ground truth train alike: it is not read.
+  Trainer with_truth (options, test::smallNetwork (), InputNormalization ());
+  Trainer without_truth (options, test::smallNetwork (), InputNormalization ());
+  ASSERT_TRUE (with_truth.setShapes (shapes (true), error)) << error;
+  ASSERT_TRUE (without_truth.setShapes (shapes (false), error)) << error;
+  LossValues values;
+  for (int s = 0; s < 3; ++s) {
+    ASSERT_TRUE (with_truth.step (values, error)) << error;
+    ASSERT_TRUE (without_truth.step (values, error)) << error;
+  }
+  EXPECT_EQ (with_truth.serializeState (), without_truth.serializeState ());
+  // It stands in for the truth of mirrored clouds only, and only where there are some.
+  for (Objective objective : {Objective::SUP, Objective::NN_NNSYM}) {
+    TrainerOptions supervised = options;
+    supervised.loss.objective = objective;
+    EXPECT_FALSE (supervised.check (error));
+    EXPECT_NE (error.find ("needs the ground truth itself"), std::string::npos) << error;
+  }
+  options.augmentation.mirror = 0;
+  EXPECT_FALSE (options.check (error));
+  EXPECT_NE (error.find ("mirror probability is 0"), std::string::npos) << error;
+}
+
 TEST_F (TrainerTest, AnInitialModelIsWhereTheRunStarts)
 {
   const auto donor = trained (3, options_);

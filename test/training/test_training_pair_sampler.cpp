@@ -248,40 +248,54 @@ TEST (TrainingPairSampler, MirrorImagesCarryTheGroundTruthThroughTheSymmetry)
   for (auto& point : lopsided.vertices)
     if (point.x > 0)
       point.getVector3fMap () = Eigen::Vector3f (1.5f * point.x, point.y + 0.2f, point.z);
-  const TrainingShape shape = trainingShape (lopsided);
-  const int n = int (shape.vertices.size ());
+  const TrainingShape whole = trainingShape (lopsided);
+  // A symmetry from the geometry may leave vertices without a symmetric one (-1): a point whose
+  // truth passes through one has no partner, and only a run without symmetry maps may take it.
+  TrainingShape gaps = whole;
+  for (std::size_t v = 0; v < gaps.symmetric_vertex.size (); v += 5)
+    gaps.symmetric_vertex[v] = -1;
+  const int n = int (whole.vertices.size ());
   AugmentationOptions augmentation;
   augmentation.mirror = 0.5;
-  int mirrored_clouds = 0, plain_clouds = 0;
-  for (int seed = 1; seed <= 16; ++seed) {
-    Random random{std::uint64_t (seed)};
-    TrainingPair<float> pair;
-    std::string error;
-    // All vertices, in order: point k of a cloud is vertex k or its mirror image.
-    ASSERT_TRUE (makeTrainingPair (shape, shape, n, augmentation, noNormalization (), true, random, pair, error))
-        << error;
-    bool mirrored[2];
-    for (int side = 0; side < 2; ++side) {
-      const Points& points = side == 0 ? pair.x : pair.y;
-      Points plain (n, 3);
-      for (int v = 0; v < n; ++v)
-        plain.row (v) = shape.vertices[v].getVector3fMap ().transpose ();
-      Points mirror = plain;
-      mirror.col (0) = -mirror.col (0);
-      mirrored[side] = points == mirror;
-      ASSERT_TRUE (mirrored[side] || points == plain) << "seed " << seed << ", side " << side;
-      (mirrored[side] ? mirrored_clouds : plain_clouds)++;
+  for (const TrainingShape* shape : {&whole, static_cast<const TrainingShape*> (&gaps)}) {
+    const bool with_symmetry = shape == &whole;
+    int mirrored_clouds = 0, plain_clouds = 0, without_partner = 0;
+    for (int seed = 1; seed <= 16; ++seed) {
+      Random random{std::uint64_t (seed)};
+      TrainingPair<float> pair;
+      std::string error;
+      // All vertices, in order: point k of a cloud is vertex k or its mirror image.
+      ASSERT_TRUE (
+          makeTrainingPair (*shape, *shape, n, augmentation, noNormalization (), with_symmetry, random, pair, error))
+          << error;
+      bool mirrored[2];
+      for (int side = 0; side < 2; ++side) {
+        const Points& points = side == 0 ? pair.x : pair.y;
+        Points plain (n, 3);
+        for (int v = 0; v < n; ++v)
+          plain.row (v) = shape->vertices[v].getVector3fMap ().transpose ();
+        Points mirror = plain;
+        mirror.col (0) = -mirror.col (0);
+        mirrored[side] = points == mirror;
+        ASSERT_TRUE (mirrored[side] || points == plain) << "seed " << seed << ", side " << side;
+        (mirrored[side] ? mirrored_clouds : plain_clouds)++;
+      }
+      for (int k = 0; k < n; ++k) {
+        const int part = mirrored[0] ? shape->symmetric_vertex[k] : k;
+        const int image = mirrored[1] && part >= 0 ? shape->symmetric_vertex[part] : part;
+        EXPECT_EQ (pair.map_xy[k], image) << "seed " << seed << ", point " << k;
+        without_partner += image < 0;
+        if (with_symmetry) {
+          EXPECT_EQ (pair.sym_x[k], shape->symmetric_vertex[k]) << "seed " << seed << ", point " << k;
+          EXPECT_EQ (pair.sym_y[k], shape->symmetric_vertex[k]) << "seed " << seed << ", point " << k;
+        }
+      }
+      EXPECT_EQ (pair.sym_x.empty (), !with_symmetry);
     }
-    for (int k = 0; k < n; ++k) {
-      const int part = mirrored[0] ? shape.symmetric_vertex[k] : k;
-      const int image = mirrored[1] ? shape.symmetric_vertex[part] : part;
-      EXPECT_EQ (pair.map_xy[k], image) << "seed " << seed << ", point " << k;
-      EXPECT_EQ (pair.sym_x[k], shape.symmetric_vertex[k]) << "seed " << seed << ", point " << k;
-      EXPECT_EQ (pair.sym_y[k], shape.symmetric_vertex[k]) << "seed " << seed << ", point " << k;
-    }
+    EXPECT_GT (mirrored_clouds, 5);
+    EXPECT_GT (plain_clouds, 5);
+    EXPECT_EQ (without_partner > 0, !with_symmetry);
   }
-  EXPECT_GT (mirrored_clouds, 5);
-  EXPECT_GT (plain_clouds, 5);
 }
 
 TEST (TrainingPairSampler, PartialCloudsKeepTheirGroundTruthAndLoseMissingPartners)
@@ -385,7 +399,7 @@ TEST (TrainingPairSampler, BadInputIsAnError)
     AugmentationOptions augmentation;
     InputNormalization normalization;
   };
-  std::vector<Case> cases (11, Case{good, good});
+  std::vector<Case> cases (12, Case{good, good});
   cases[0].points = 43;
   cases[1].points = 0;
   cases[2].x = trainingShape (plain);  // symmetry asked for but absent
@@ -398,6 +412,7 @@ TEST (TrainingPairSampler, BadInputIsAnError)
   cases[9].y.symmetric_vertex[0] = 42;
   cases[10].y = trainingShape (plain);  // mirror images need the symmetry, even when not asked for
   cases[10].augmentation.mirror = 0.5;
+  cases[11].x.symmetric_vertex[4] = -1;  // symmetry maps need every symmetric vertex
   for (std::size_t i = 0; i < cases.size (); ++i) {
     Random random (1);
     TrainingPair<float> pair;

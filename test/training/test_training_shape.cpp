@@ -1,8 +1,10 @@
 #include "common/random.h"
+#include <pcl/symmatch/data/synthetic_figure.h>
 #include <pcl/symmatch/training/training_shape.h>
 
 #include "support/test_meshes.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -202,3 +204,103 @@ TEST (TrainingShape, BadInputIsAnError)
 }
 
 }  // namespace
+
+namespace {
+
+/** A synthetic figure in pose as a prepared training shape, its vertices turned by turn. */
+TrainingShape
+figureTrainingShape (const SyntheticFigure& figure, const FigurePose& pose, const Eigen::Matrix3f& turn)
+{
+  DatasetShape shape;
+  shape.name = "figure";
+  const Eigen::MatrixXf points = figure.computePoints (pose);
+  for (Eigen::Index i = 0; i < points.rows (); ++i) {
+    const Eigen::Vector3f p = turn * points.row (i).transpose ();
+    shape.vertices.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
+  }
+  shape.rows.resize (shape.vertices.size ());
+  std::iota (shape.rows.begin (), shape.rows.end (), 0);
+  TrainingShape out;
+  std::string error;
+  EXPECT_TRUE (makeTrainingShape (shape, out, error)) << error;
+  return out;
+}
+
+}  // namespace
+
+TEST (TrainingShape, MirrorNearestSymmetryOfASymmetricShapeIsItsSymmetry)
+{
+  const SyntheticFigure figure (FigureProportions (), 2000, 3);
+  const TrainingShape upright = figureTrainingShape (figure, FigurePose (), Eigen::Matrix3f::Identity ());
+  EXPECT_EQ (mirrorNearestSymmetry (upright, Eigen::Matrix3d::Identity ()), figure.getSymmetry ());
+  // Turned away, the figure is mirrored in the frame the rotation turns it back to.
+  const Eigen::Matrix3d back (Eigen::AngleAxisd (0.7, Eigen::Vector3d (1, 2, 3).normalized ()));
+  const TrainingShape turned = figureTrainingShape (figure, FigurePose (), back.transpose ().cast<float> ());
+  EXPECT_EQ (mirrorNearestSymmetry (turned, back), figure.getSymmetry ());
+  EXPECT_NE (mirrorNearestSymmetry (turned, Eigen::Matrix3d::Identity ()), figure.getSymmetry ());
+}
+
+/** The fraction of the vertices of a figure's shape with a symmetric vertex, and the fraction
+ * of those whose partner is right: near the true one on the rest pose, where both are on the
+ * same part (within three times the mean distance between nearest vertices there).
+ */
+std::pair<double, double>
+keptAndRight (const SyntheticFigure& figure, const std::vector<int>& symmetric)
+{
+  const std::vector<int> truth = figure.getSymmetry ();
+  const Eigen::MatrixXf rest = figure.computePoints (FigurePose ());
+  double spacing = 0;
+  for (Eigen::Index v = 0; v < rest.rows (); ++v) {
+    float nearest = std::numeric_limits<float>::max ();
+    for (Eigen::Index u = 0; u < rest.rows (); ++u)
+      if (u != v)
+        nearest = std::min (nearest, (rest.row (u) - rest.row (v)).squaredNorm ());
+    spacing += std::sqrt (double (nearest));
+  }
+  spacing /= double (rest.rows ());
+  int kept = 0, right = 0;
+  for (std::size_t v = 0; v < symmetric.size (); ++v)
+    if (symmetric[v] >= 0) {
+      ++kept;
+      right += (rest.row (symmetric[v]) - rest.row (truth[v])).norm () <= 3 * spacing;
+    }
+  return {double (kept) / double (symmetric.size ()), kept == 0 ? 0.0 : double (right) / double (kept)};
+}
+
+TEST (TrainingShape, MirrorNearestSymmetryLeavesOutWhatHasNoMirrorPartner)
+{
+  const SyntheticFigure figure (FigureProportions (), 2000, 3);
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const TrainingShape shape =
+        figureTrainingShape (figure, FigurePose::randomPose (seed), Eigen::Matrix3f::Identity ());
+    const std::vector<int> symmetric = mirrorNearestSymmetry (shape, Eigen::Matrix3d::Identity ());
+    ASSERT_EQ (symmetric.size (), shape.vertices.size ());
+    for (std::size_t v = 0; v < symmetric.size (); ++v)
+      if (symmetric[v] >= 0)
+        EXPECT_EQ (symmetric[std::size_t (symmetric[v])], int (v)) << "seed " << seed << ", vertex " << v;
+    // The limbs a random pose moves lose their partners.
+    EXPECT_LT (keptAndRight (figure, symmetric).first, 0.9) << "seed " << seed;
+  }
+}
+
+TEST (TrainingShape, TheVoteOfAllPosesMendsTheMirrorNearestSymmetryOfEach)
+{
+  const SyntheticFigure figure (FigureProportions (), 2000, 3);
+  std::vector<TrainingShape> shapes;
+  // Poses near the rest pose, as most of a collection's are, and poses far from it.
+  for (std::uint64_t seed = 1; seed <= 8; ++seed)
+    shapes.push_back (figureTrainingShape (figure, FigurePose::randomPose (seed, seed <= 5 ? 0.1f : 0.6f),
+                                           Eigen::Matrix3f::Identity ()));
+  std::vector<std::pair<double, double>> own;
+  for (const TrainingShape& shape : shapes)
+    own.push_back (keptAndRight (figure, mirrorNearestSymmetry (shape, Eigen::Matrix3d::Identity ())));
+  voteMirrorSymmetry (shapes, false);
+  int mended = 0;
+  for (std::size_t s = 0; s < shapes.size (); ++s) {
+    const auto voted = keptAndRight (figure, shapes[s].symmetric_vertex);
+    EXPECT_GT (voted.first, 0.8) << "pose " << s;
+    EXPECT_GT (voted.second, 0.9) << "pose " << s;
+    mended += own[s].second < 0.5;
+  }
+  EXPECT_GT (mended, 0) << "no pose's own mirror-nearest symmetry was wrong: the vote was not tested";
+}

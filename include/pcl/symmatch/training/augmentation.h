@@ -33,6 +33,23 @@ parseSubsampling (const std::string& name, Subsampling& out);
 const char*
 subsamplingName (Subsampling s);
 
+/** \brief Where a mirrored training cloud's ground truth comes from.
+ * \ingroup symmatch
+ */
+enum class MirrorTruth
+{
+  SYMMETRY,  //!< the dataset's symmetry ground truth
+  /** the shape's geometry alone (mirrorNearestSymmetry), for data without symmetry ground
+   * truth: no symmetry file is used */
+  NEAREST
+};
+
+/** \brief "symmetry" or "nearest"; false (out unchanged) for another name. */
+bool
+parseMirrorTruth (const std::string& name, MirrorTruth& out);
+const char*
+mirrorTruthName (MirrorTruth t);
+
 /** \brief How training clouds are drawn and perturbed, so that the model learns to cope with
  * what it meets at test time (noisy scans such as FAUST-N, stray points, unaligned bodies).
  * \ingroup symmatch
@@ -62,9 +79,14 @@ struct AugmentationOptions
    * its symmetric vertex (makeTrainingPair). Without it the network may tell left from right
    * by cues of the pose (which leg is in front) that the mirror image reverses, so the
    * symmetry found through the mirror swaps whole limbs on asymmetric poses. Needs the shapes'
-   * symmetry ground truth.
+   * symmetry ground truth, or mirror_truth NEAREST.
    */
   double mirror = 0.0;
+  /** \brief The symmetric vertices a mirrored cloud's ground truth is carried over by: the
+   * dataset's (SYMMETRY) or each vertex's mirror-nearest one (NEAREST, Trainer::setShapes),
+   * where a vertex without one leaves its mirrored point without a partner.
+   */
+  MirrorTruth mirror_truth = MirrorTruth::SYMMETRY;
   /** \brief With Subsampling::SURFACE, the probability that a cloud's density varies across
    * it (SurfaceDensity::uneven, ten times denser one RMS radius ahead than behind along a
    * random direction), as a scanner sees one side more closely.
@@ -81,7 +103,7 @@ struct AugmentationOptions
 
 /** \brief False with a one-line reason unless noise >= 0, 0 <= outliers < 1, scale >= 0,
  * rotation >= 0, 0 <= mirror <= 1, 0 <= uneven <= 1 (above 0 only with Subsampling::SURFACE)
- * and 0 <= partial <= 1, all finite.
+ * and 0 <= partial <= 1, all finite; mirror_truth NEAREST only with mirror > 0.
  */
 bool
 checkAugmentation (const AugmentationOptions& options, std::string& error);

@@ -77,7 +77,9 @@ public:
   operator= (const Trainer&) = delete;
 
   /** \brief The shapes pairs are drawn from: at least two, with symmetry when the objective
-   * needs it (nn_nnsym, sup).
+   * needs it (nn_nnsym, sup) or the mirror augmentation takes it from the ground truth. They are
+   * oriented (orientTrainingShapes), and with MirrorTruth::NEAREST their symmetric vertices
+   * are replaced by mirrorNearestSymmetry's, so that no symmetry ground truth is used.
    */
   bool
   setShapes (std::vector<TrainingShape> shapes, std::string& error);

@@ -39,7 +39,8 @@ orientedCandidate (const std::vector<InputTransform>& candidates, const Eigen::M
  * sample; in a mirrored x, sx[k] takes the part of x.symmetric_vertex[sx[k]] in map_xy, and in a
  * mirrored y the image found is replaced by its symmetric vertex (the symmetry maps stay as
  * they are: mirroring keeps symmetric points symmetric). Both shapes then need symmetric
- * vertices, whatever with_symmetry says.
+ * vertices, whatever with_symmetry says; without with_symmetry a vertex may have none (-1,
+ * mirrorNearestSymmetry), and a point whose truth would pass through it gets map_xy -1.
  *
  * With Subsampling::SURFACE the points are drawn on the shapes' triangles instead (each
  * taking the part of its triangle's nearest corner: sx[k] above is that corner), and the

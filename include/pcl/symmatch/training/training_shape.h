@@ -33,7 +33,8 @@ struct TrainingShape
   /** \brief Per row: its vertex (DatasetShape::rows). */
   std::vector<int> row_vertex;
   /** \brief Per vertex: the vertex symmetric to it, symmetry_rows[row_of_vertex[v]]; empty
-   * when the shape has no symmetry rows.
+   * when the shape has no symmetry rows. mirrorNearestSymmetry gives one from the geometry
+   * instead, with -1 for a vertex it finds none for.
    */
   std::vector<int> symmetric_vertex;
   /** \brief Per vertex, the training_shape_neighbours other vertices nearest to it (3D),
@@ -68,6 +69,30 @@ makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& e
  */
 void
 orientTrainingShapes (std::vector<TrainingShape>& shapes);
+
+/** \brief A symmetry of shape from its geometry alone, no ground truth: per vertex, the vertex
+ * nearest to its mirror image (x -> -x through the centroid, the vertices first turned by
+ * rotation into the frame whose x the mirror reflects), where each of the two is the other's
+ * and the image lies within twice the mean distance from a vertex to its nearest other one;
+ * -1 elsewhere. A vertex on the mirror plane is its own. On an
+ * asymmetric pose a limb whose image falls where the body is not gets -1 rather than a wrong
+ * partner, so the mirror augmentation can be trained on data without symmetry ground truth.
+ */
+std::vector<int>
+mirrorNearestSymmetry (const TrainingShape& shape, const Eigen::Matrix3d& rotation);
+
+/** \brief Sets every shape's symmetric_vertex from the shapes' geometry and shared rows alone,
+ * no symmetry ground truth: each shape's mirrorNearestSymmetry (its vertices turned by its
+ * orientation when oriented, else as they are) votes, row by row, for the row symmetric to
+ * each row; a row takes the medoid of its votes (by their distance on shapes[0]) where more
+ * than half of all the shapes' votes lie within twice shapes[0]'s mean nearest-vertex
+ * distance of it, and none elsewhere (-1). Every vertex then takes the vertex of its row's
+ * symmetric row. A pose whose own mirror-nearest vertices are wrong (a body turned or leaning
+ * to one side) thereby gets the symmetry the other poses agree on. Shapes with another row
+ * count than shapes[0] keep their own mirrorNearestSymmetry.
+ */
+void
+voteMirrorSymmetry (std::vector<TrainingShape>& shapes, bool oriented);
 
 /** \brief The vertex of b corresponding to vertex v of a (two training shapes of one dataset;
  * v must be a vertex of a).
