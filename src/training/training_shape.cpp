@@ -25,6 +25,24 @@ badRow (const std::vector<int>& rows, int n)
   return -1;
 }
 
+/** The mean distance from a vertex of cloud to its nearest other one (0 for fewer than two),
+ * tree being over cloud.
+ */
+double
+meanNearestDistance (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::KdTreeFLANN<pcl::PointXYZ>& tree)
+{
+  std::vector<int> found (2);
+  std::vector<float> squared (2);
+  double sum = 0;
+  std::size_t counted = 0;
+  for (const auto& point : cloud)
+    if (tree.nearestKSearch (point, 2, found, squared) == 2) {
+      sum += std::sqrt (double (squared[1]));
+      ++counted;
+    }
+  return counted == 0 ? 0.0 : sum / double (counted);
+}
+
 }  // namespace
 
 bool
@@ -118,19 +136,9 @@ mirrorNearestSymmetry (const TrainingShape& shape, const Eigen::Matrix3d& rotati
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud (turned);
   // The mean distance to the nearest other vertex sets how far an image may be from its vertex.
-  std::vector<int> found (2);
-  std::vector<float> squared (2);
-  double spacing = 0;
-  std::size_t counted = 0;
-  for (std::size_t v = 0; v < n; ++v)
-    if (tree.nearestKSearch ((*turned)[v], 2, found, squared) == 2) {
-      spacing += std::sqrt (double (squared[1]));
-      ++counted;
-    }
-  if (counted == 0)
-    return symmetric;
-  const double limit = 2.0 * spacing / double (counted);
-
+  const double limit = 2.0 * meanNearestDistance (*turned, tree);
+  std::vector<int> found (1);
+  std::vector<float> squared (1);
   std::vector<int> image_nearest (n);
   std::vector<double> image_distance (n);
   for (std::size_t v = 0; v < n; ++v) {
@@ -174,16 +182,10 @@ voteMirrorSymmetry (std::vector<TrainingShape>& shapes, bool oriented)
   const auto at = [&] (int row) {
     return reference.vertices[std::size_t (reference.row_vertex[std::size_t (row)])].getVector3fMap ();
   };
-  double spacing = 0;
-  for (std::size_t v = 0; v < reference.vertices.size (); ++v) {
-    const int nearest =
-        reference.neighbours.empty () ? -1 : reference.neighbours[v * std::size_t (training_shape_neighbours)];
-    if (nearest >= 0)
-      spacing += double (
-          (reference.vertices[v].getVector3fMap () - reference.vertices[std::size_t (nearest)].getVector3fMap ())
-              .norm ());
-  }
-  const float radius = float (2.0 * spacing / double (std::max<std::size_t> (1, reference.vertices.size ())));
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud (
+      pcl::PointCloud<pcl::PointXYZ>::ConstPtr (new pcl::PointCloud<pcl::PointXYZ> (reference.vertices)));
+  const float radius = float (2.0 * meanNearestDistance (reference.vertices, tree));
   std::vector<int> symmetric_row (rows, -1);
   for (std::size_t r = 0; r < rows; ++r) {
     const std::vector<int>& candidates = votes[r];

@@ -294,7 +294,14 @@ TEST (TrainingShape, TheVoteOfAllPosesMendsTheMirrorNearestSymmetryOfEach)
   std::vector<std::pair<double, double>> own;
   for (const TrainingShape& shape : shapes)
     own.push_back (keptAndRight (figure, mirrorNearestSymmetry (shape, Eigen::Matrix3d::Identity ())));
+  // Shapes made by hand, without neighbour lists, get the same vote.
+  std::vector<TrainingShape> bare = shapes;
+  for (TrainingShape& shape : bare)
+    shape.neighbours.clear ();
   voteMirrorSymmetry (shapes, false);
+  voteMirrorSymmetry (bare, false);
+  for (std::size_t s = 0; s < shapes.size (); ++s)
+    EXPECT_EQ (bare[s].symmetric_vertex, shapes[s].symmetric_vertex) << "pose " << s;
   int mended = 0;
   for (std::size_t s = 0; s < shapes.size (); ++s) {
     const auto voted = keptAndRight (figure, shapes[s].symmetric_vertex);
