@@ -68,13 +68,14 @@ install(TARGETS pcl_symmatch pcl_symmatch_kernels EXPORT pcl_symmatchTargets
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # Beside the two defaults: the default before local support, the one before partial training
 # (whole bodies in any frame), the two defaults for upright bodies before the principal frame,
-# the models trained with the paper's L_NN, the one trained without symmetry ground truth
-# (table 1's sup and unsup) and the one trained on turned bodies (SCAPE-A).
+# the models trained with the paper's L_NN, the two trained without symmetry ground truth
+# (table 1's unsup, and the one whose mirror images take their truth from the shapes'
+# geometry) and the one trained on turned bodies (SCAPE-A).
 install(FILES models/faust_r_sup_likelihood_mirror_principal_partial_turn.model
   models/faust_r_sup_likelihood_mirror_principal.model
   models/faust_r_sup_likelihood.model models/faust_r_sup_likelihood_mirror.model models/faust_r_sup.model
-  models/faust_r_sup_mirror.model models/faust_r_unsup.model models/scape_a_nn_rot.model
-  DESTINATION ${SYMMATCH_MODEL_DIR})
+  models/faust_r_sup_mirror.model models/faust_r_unsup.model models/faust_r_unsup_likelihood_mirror_nearest.model
+  models/scape_a_nn_rot.model DESTINATION ${SYMMATCH_MODEL_DIR})
 set(SYMMATCH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_symmatch)
 install(EXPORT pcl_symmatchTargets NAMESPACE pcl_symmatch:: DESTINATION ${SYMMATCH_CMAKE_DIR})
 configure_package_config_file(cmake/pcl_symmatchConfig.cmake.in
