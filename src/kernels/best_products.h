@@ -18,8 +18,9 @@ namespace symmatch {
  * Both nearest-row searches of the library are this: the nearest neighbour in Euclidean
  * distance maximises q . p - |p|^2 / 2 (nearestRows), the nearest of unit rows q . p
  * (EmbeddingModel's frame scores). Blocks of queries are spread over threads (0: all cores);
- * each block's products with a block of points are one matrix product, laid out so that the
- * maxima run down contiguous columns, and small enough to stay in cache.
+ * each block's products with a block of points are one matrix product, small enough to stay
+ * in cache and laid out so that the reduction runs along contiguous memory. The products are
+ * those of the two searches before they shared this function, bit for bit.
  */
 PCL_SYMMATCH_KERNEL_API void
 bestProducts (const float* queries, Eigen::Index m, Eigen::Index ldq, const float* points, Eigen::Index n,

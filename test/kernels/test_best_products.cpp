@@ -45,10 +45,17 @@ TEST (BestProducts, AreThoseOfABruteForceScanAcrossBlocksAndThreads)
         EXPECT_NEAR (queries.row (i).dot (points.row (j)) - (offset ? offset[j] : 0.0f), best[i],
                      1e-4f * (1 + std::abs (best[i])));
       }
-      // Without the index, the same values; on any thread count, the same bits.
-      Eigen::VectorXf alone;
-      bestProducts (queries, points, offset, alone, nullptr, 1);
-      EXPECT_EQ (alone, best);
+      // On any thread count the same bits; without the index (products in the other layout)
+      // the same values up to rounding.
+      Eigen::VectorXf serial, alone, alone_serial;
+      std::vector<int> serial_index;
+      bestProducts (queries, points, offset, serial, &serial_index, 1);
+      EXPECT_EQ (serial, best);
+      EXPECT_EQ (serial_index, index);
+      bestProducts (queries, points, offset, alone, nullptr, threads);
+      bestProducts (queries, points, offset, alone_serial, nullptr, 1);
+      EXPECT_EQ (alone, alone_serial);
+      EXPECT_LT ((alone - best).cwiseAbs ().maxCoeff (), 1e-4f);
     }
 }
 
