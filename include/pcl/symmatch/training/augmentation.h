@@ -39,8 +39,8 @@ subsamplingName (Subsampling s);
 enum class MirrorTruth
 {
   SYMMETRY,  //!< the dataset's symmetry ground truth
-  /** the shape's geometry alone (mirrorNearestSymmetry), for data without symmetry ground
-   * truth: no symmetry file is used */
+  /** the shapes' geometry and shared rows alone (voteMirrorSymmetry), for data without
+   * symmetry ground truth: no symmetry file is used */
   NEAREST
 };
 
@@ -83,8 +83,9 @@ struct AugmentationOptions
    */
   double mirror = 0.0;
   /** \brief The symmetric vertices a mirrored cloud's ground truth is carried over by: the
-   * dataset's (SYMMETRY) or each vertex's mirror-nearest one (NEAREST, Trainer::setShapes),
-   * where a vertex without one leaves its mirrored point without a partner.
+   * dataset's (SYMMETRY) or those the shapes' mirror-nearest vertices agree on (NEAREST,
+   * voteMirrorSymmetry in Trainer::setShapes), where a vertex without one leaves its mirrored
+   * point without a partner.
    */
   MirrorTruth mirror_truth = MirrorTruth::SYMMETRY;
   /** \brief With Subsampling::SURFACE, the probability that a cloud's density varies across
