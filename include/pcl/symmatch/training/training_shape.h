@@ -33,7 +33,7 @@ struct TrainingShape
   /** \brief Per row: its vertex (DatasetShape::rows). */
   std::vector<int> row_vertex;
   /** \brief Per vertex: the vertex symmetric to it, symmetry_rows[row_of_vertex[v]]; empty
-   * when the shape has no symmetry rows. mirrorNearestSymmetry gives one from the geometry
+   * when the shape has no symmetry rows. voteMirrorSymmetry gives one from the geometry
    * instead, with -1 for a vertex it finds none for.
    */
   std::vector<int> symmetric_vertex;
@@ -85,11 +85,12 @@ mirrorNearestSymmetry (const TrainingShape& shape, const Eigen::Matrix3d& rotati
  * no symmetry ground truth: each shape's mirrorNearestSymmetry (its vertices turned by its
  * orientation when oriented, else as they are) votes, row by row, for the row symmetric to
  * each row; a row takes the medoid of its votes (by their distance on shapes[0]) where more
- * than half of all the shapes' votes lie within twice shapes[0]'s mean nearest-vertex
- * distance of it, and none elsewhere (-1). Every vertex then takes the vertex of its row's
- * symmetric row. A pose whose own mirror-nearest vertices are wrong (a body turned or leaning
- * to one side) thereby gets the symmetry the other poses agree on. Shapes with another row
- * count than shapes[0] keep their own mirrorNearestSymmetry.
+ * than half of its votes, and at least a tenth as many as there are shapes, lie within twice
+ * shapes[0]'s mean nearest-vertex distance of it; a row without one takes the row that chose
+ * it, if any, else none (-1). Every vertex then takes the vertex of its row's symmetric row.
+ * A pose whose own mirror-nearest vertices are wrong (a body turned or leaning to one side)
+ * thereby gets the symmetry the other poses agree on. Shapes with another row count than
+ * shapes[0] keep their own mirrorNearestSymmetry.
  */
 void
 voteMirrorSymmetry (std::vector<TrainingShape>& shapes, bool oriented);
