@@ -8,22 +8,12 @@
 
 using namespace pcl::symmatch;
 
-namespace {
-
-Eigen::MatrixXf
-randomRows (Eigen::Index rows, Eigen::Index cols, Random& random)
-{
-  return test::randomMatrix<Eigen::MatrixXf> (rows, cols, random);
-}
-
-}  // namespace
-
 TEST (BestProducts, AreThoseOfABruteForceScanAcrossBlocksAndThreads)
 {
   Random random (4);
   // More queries than one block of them and more points than one block of points.
-  const Eigen::MatrixXf points = randomRows (2 * 1024 + 7, 20, random);
-  const Eigen::MatrixXf queries = randomRows (3 * 128 + 5, 20, random);
+  const Eigen::MatrixXf points = test::randomMatrix<Eigen::MatrixXf> (2 * 1024 + 7, 20, random);
+  const Eigen::MatrixXf queries = test::randomMatrix<Eigen::MatrixXf> (3 * 128 + 5, 20, random);
   const Eigen::VectorXf offsets = 0.5f * points.rowwise ().squaredNorm ();
   for (const float* offset : {static_cast<const float*> (nullptr), offsets.data ()})
     for (int threads : {1, 2, 3}) {
@@ -62,7 +52,7 @@ TEST (BestProducts, AreThoseOfABruteForceScanAcrossBlocksAndThreads)
 TEST (BestProducts, TiesGoToTheLowestIndexAndRowBlocksAreOperands)
 {
   Random random (8);
-  Eigen::MatrixXf points = randomRows (1500, 8, random);
+  Eigen::MatrixXf points = test::randomMatrix<Eigen::MatrixXf> (1500, 8, random);
   points.row (1200) = points.row (30);  // a duplicate in another block of points: the first wins
   // Each query is a point: it is its own nearest, the largest q.p - |p|^2 / 2.
   const Eigen::MatrixXf queries = points.middleRows (25, 10);
