@@ -55,10 +55,23 @@ gemmImpl (Eigen::Index m, Eigen::Index n, Scalar alpha, const GemmOperand<Scalar
   // once, and for 50k-point batches that buffer is so large that the allocator maps fresh
   // pages for it on every call. Blocks keep it small enough to be recycled.
   constexpr Eigen::Index kRowBlock = 4096;
+  const Eigen::Index depth = a.transposed ? a.rows : a.cols;
   for (Eigen::Index r0 = 0; r0 < m; r0 += kRowBlock) {
     const Eigen::Index rows = std::min (kRowBlock, m - r0);
     auto block = c.middleRows (r0, rows);
-    if (!a.transposed && !b.transposed)
+    if (rows + n + depth < EIGEN_GEMM_TO_COEFFBASED_THRESHOLD) {
+      // Eigen computes a product this small coefficient by coefficient, vectorised from where
+      // the destination sits in memory, so that its rounding would depend on the address; a
+      // plain loop gives the same bits wherever the matrices are.
+      for (Eigen::Index j = 0; j < n; ++j)
+        for (Eigen::Index i = 0; i < rows; ++i) {
+          Scalar sum (0);
+          for (Eigen::Index l = 0; l < depth; ++l)
+            sum += (a.transposed ? am (l, r0 + i) : am (r0 + i, l)) * (b.transposed ? bm (j, l) : bm (l, j));
+          block (i, j) += alpha * sum;
+        }
+    }
+    else if (!a.transposed && !b.transposed)
       block.noalias () += alpha * am.middleRows (r0, rows) * bm;
     else if (a.transposed && !b.transposed)
       block.noalias () += alpha * am.middleCols (r0, rows).transpose () * bm;
