@@ -100,8 +100,9 @@ timeEmbedding (benchmark::State& state, const EmbeddingModel& model, const Eigen
   setRates (state, model.getNetwork ().forwardFlops (std::size_t (cloud.rows ()), 1));
 }
 
-/** \brief Inference on one cloud of range (0) points in chunks of range (1) (PointNet::embed):
- * a chunk of the whole cloud is one pass, smaller chunks compute the per-point MLP twice.
+/** \brief Inference on one cloud of range (0) points in blocks of range (1) (PointNet::embed):
+ * a block of the whole cloud is one pass on one thread, smaller blocks are shared among the
+ * threads and compute the per-point MLP twice.
  */
 void
 BM_Inference (benchmark::State& state)
@@ -261,9 +262,10 @@ BM_UnsupervisedStep (benchmark::State& state)
 
 BENCHMARK (BM_Gemm2000)->Unit (benchmark::kMillisecond)->UseRealTime ();
 BENCHMARK (BM_Inference)
-    ->Args ({5000, 32768})
-    ->Args ({100000, 100000})
-    ->Args ({100000, 32768})
+    ->Args ({5000, 512})
+    ->Args ({5000, 2500})
+    ->Args ({5000, 5000})
+    ->Args ({100000, 512})
     ->Args ({100000, 8192})
     ->Unit (benchmark::kMillisecond)
     ->UseRealTime ();

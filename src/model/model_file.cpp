@@ -363,17 +363,18 @@ deserializeModel (const std::string& bytes, std::string& error)
   if (!checkContents (config, normalization, parameters, buffers, reference, turned, error))
     return nullptr;
 
-  // checkContents bounded the network by the file size; only now is it built.
-  auto model = std::make_shared<EmbeddingModel> (config, normalization);
-  PointNet<float>& network = model->getNetwork ();
+  // checkContents bounded the network by the file size; only now is it built, on the
+  // decoded values themselves.
+  const std::size_t parameter_count = parameters.size (), buffer_count = buffers.size ();
+  auto model = std::make_shared<EmbeddingModel> (PointNet<float> (config, std::move (parameters), std::move (buffers)),
+                                                 normalization);
+  const PointNet<float>& network = model->getNetwork ();
   // Both walk PointNetConfig::forEachLayer; the check keeps a change to one side's counting from misplacing weights.
-  if (network.getConfig () != config || network.getParameters ().size () != parameters.size () ||
-      network.getBuffers ().size () != buffers.size ()) {
+  if (network.getConfig () != config || network.getParameters ().size () != parameter_count ||
+      network.getBuffers ().size () != buffer_count) {
     error = "internal error: the network's parameter layout differs from the model format's";
     return nullptr;
   }
-  network.getParameters () = std::move (parameters);
-  network.getBuffers () = std::move (buffers);
   const auto rows = [&config] (const std::vector<float>& values) {
     return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> (
         values.data (), Eigen::Index (values.size () / std::size_t (config.embedding_size)), config.embedding_size);

@@ -185,8 +185,8 @@ TEST (PointNet, ChunkedInferenceEqualsWholeCloudInference)
       typename PointNet<double>::Tape tape;
       useBatchStatistics (net, points, {0, 20, 53}, tape);
       MatrixT<double> whole;
-      ASSERT_EQ (net.getInferenceChunk (), std::size_t (1) << 15);
-      ASSERT_TRUE (net.embed (points, whole, 2));
+      ASSERT_EQ (net.getInferenceChunk (), std::size_t (512));
+      ASSERT_TRUE (net.embed (points, whole, 2));  // one block
       ASSERT_GT ((whole.rowwise () - whole.row (0)).cwiseAbs ().maxCoeff (), 1e-3) << "every point embeds alike";
       for (const std::size_t chunk : {1, 7, 52, 53}) {
         net.setInferenceChunk (chunk);
@@ -195,9 +195,16 @@ TEST (PointNet, ChunkedInferenceEqualsWholeCloudInference)
         ASSERT_EQ (chunked.rows (), 53);
         EXPECT_LT ((chunked - whole).cwiseAbs ().maxCoeff (), 1e-12)
             << "chunk " << chunk << ", global " << with_global << ", radius " << radius;
+        // Each block is one thread's: the same bits on any thread count.
+        for (const int threads : {1, 3}) {
+          MatrixT<double> other;
+          ASSERT_TRUE (net.embed (points, other, threads));
+          EXPECT_EQ (other, chunked) << "chunk " << chunk << ", " << threads << " threads, global " << with_global
+                                     << ", radius " << radius;
+        }
       }
       // The pooling spans the chunks: a chunk embedded on its own sees another global feature.
-      net.setInferenceChunk (std::size_t (1) << 15);
+      net.setInferenceChunk (512);
       MatrixT<double> alone;
       ASSERT_TRUE (net.embed (points.topRows (7), alone, 2));
       EXPECT_GT ((alone - whole.topRows (7)).cwiseAbs ().maxCoeff (), 1e-6);
@@ -364,4 +371,30 @@ TEST (PointNet, RejectsBadInput)
   bad.embedding_size = -1;
   EXPECT_FALSE (bad.isValid (reason));
   EXPECT_TRUE (smallConfig ().isValid (reason));
+}
+
+TEST (PointNet, TakesGivenParametersAndKeepsNoGradientsUntilTraining)
+{
+  PointNet<double> trained (smallConfig (0.7f));
+  trained.initialize (41);
+  EXPECT_TRUE (trained.getGradients ().empty ());
+  const PointNet<double> taken (smallConfig (0.7f), trained.getParameters (), trained.getBuffers ());
+  EXPECT_EQ (taken.getParameters (), trained.getParameters ());
+  EXPECT_EQ (taken.getBuffers (), trained.getBuffers ());
+  EXPECT_TRUE (taken.getGradients ().empty ());
+  // Counts of another architecture: the first constructor's network instead.
+  std::vector<double> short_parameters = trained.getParameters ();
+  short_parameters.pop_back ();
+  const PointNet<double> fallback (smallConfig (0.7f), short_parameters, trained.getBuffers ());
+  EXPECT_EQ (fallback.getParameters (), PointNet<double> (smallConfig (0.7f)).getParameters ());
+  // The first backward pass allocates the gradients, as zeroGradients does.
+  Random random (42);
+  const MatrixT<double> points = randomMatrix<MatrixT<double>> (12, 3, random);
+  typename PointNet<double>::Tape tape;
+  ASSERT_TRUE (trained.forward (points, {0, 5, 12}, tape));
+  trained.backward (tape, MatrixT<double>::Ones (12, smallConfig ().embedding_size));
+  ASSERT_EQ (trained.getGradients ().size (), trained.getParameters ().size ());
+  EXPECT_GT (std::abs (trained.getGradients ().front ()) + std::abs (trained.getGradients ().back ()), 0.0);
+  trained.zeroGradients ();
+  EXPECT_EQ (trained.getGradients (), std::vector<double> (trained.getParameters ().size (), 0.0));
 }

@@ -6,6 +6,7 @@
 #include <pcl/memory.h>
 
 #include <memory>
+#include <utility>
 
 namespace pcl {
 namespace symmatch {
@@ -65,6 +66,11 @@ public:
   explicit EmbeddingModel (const PointNetConfig& config = PointNetConfig (),
                            const InputNormalization& normalization = InputNormalization ())
   : network_ (config), normalization_ (normalization)
+  {}
+
+  /** \brief A model of this network (a model file's, which it takes without copying). */
+  EmbeddingModel (PointNet<float> network, const InputNormalization& normalization)
+  : network_ (std::move (network)), normalization_ (normalization)
   {}
 
   PointNet<float>&

@@ -9,35 +9,44 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pcl {
 namespace symmatch {
 
 template <typename Scalar>
-PointNet<Scalar>::PointNet (const PointNetConfig& config) : config_ (config)
+PointNet<Scalar>::PointNet (const PointNetConfig& config) : PointNet (config, {}, {})
+{}
+
+template <typename Scalar>
+PointNet<Scalar>::PointNet (const PointNetConfig& config, std::vector<Scalar> parameters, std::vector<Scalar> buffers)
+: config_ (config)
 {
   std::string reason;
+  bool given = !parameters.empty () || !buffers.empty ();
   if (!config_.isValid (reason)) {
     PCL_ERROR ("[pcl::symmatch::PointNet::PointNet] invalid architecture: %s; using the default\n", reason.c_str ());
     config_ = PointNetConfig ();
+    given = false;
   }
-  std::size_t params = 0, buffers = 0;
+  std::size_t parameter_count = 0, buffer_count = 0;
   auto add_layer = [&] (int in, int out, bool hidden) {
     LayerSlots slots{in, out, 0, 0, 0, 0, 0, 0};
-    slots.weight = params;
-    params += std::size_t (in) * out;
-    slots.bias = params;
-    params += out;
+    slots.weight = parameter_count;
+    parameter_count += std::size_t (in) * out;
+    slots.bias = parameter_count;
+    parameter_count += out;
     if (hidden) {
-      slots.scale = params;
-      params += out;
-      slots.shift = params;
-      params += out;
-      slots.mean = buffers;
-      buffers += out;
-      slots.var = buffers;
-      buffers += out;
+      slots.scale = parameter_count;
+      parameter_count += out;
+      slots.shift = parameter_count;
+      parameter_count += out;
+      slots.mean = buffer_count;
+      buffer_count += out;
+      slots.var = buffer_count;
+      buffer_count += out;
     }
     return slots;
   };
@@ -56,14 +65,24 @@ PointNet<Scalar>::PointNet (const PointNetConfig& config) : config_ (config)
       output_slots_ = add_layer (int (in), int (out), false);
       break;
     case PointNetConfig::Stage::LOCAL:
-      local_weight_ = params;
-      params += std::size_t (in * out);
+      local_weight_ = parameter_count;
+      parameter_count += std::size_t (in * out);
       break;
     }
   });
-  parameters_.assign (params, Scalar (0));
-  gradients_.assign (params, Scalar (0));
-  buffers_.assign (buffers, Scalar (0));
+  if (given && (parameters.size () != parameter_count || buffers.size () != buffer_count)) {
+    PCL_ERROR ("[pcl::symmatch::PointNet::PointNet] %zu parameters and %zu buffers given, the architecture has %zu "
+               "and %zu; initialising instead\n",
+               parameters.size (), buffers.size (), parameter_count, buffer_count);
+    given = false;
+  }
+  if (given) {
+    parameters_ = std::move (parameters);
+    buffers_ = std::move (buffers);
+    return;
+  }
+  parameters_.assign (parameter_count, Scalar (0));
+  buffers_.assign (buffer_count, Scalar (0));
   initialize (0);
 }
 
@@ -99,7 +118,7 @@ PointNet<Scalar>::initialize (std::uint64_t seed)
     for (std::size_t i = 0; i < std::size_t (3) * point_slots_.front ().out; ++i)
       parameters_[local_weight_ + i] = Scalar (random.uniform (-bound, bound));
   }
-  zeroGradients ();
+  gradients_.clear ();  // allocated by the first zeroGradients or backward
 }
 
 template <typename Scalar>
@@ -122,7 +141,7 @@ template <typename Scalar>
 void
 PointNet<Scalar>::zeroGradients ()
 {
-  std::fill (gradients_.begin (), gradients_.end (), Scalar (0));
+  gradients_.assign (parameters_.size (), Scalar (0));
 }
 
 template <typename Scalar>
@@ -215,46 +234,73 @@ PointNet<Scalar>::embed (const Matrix& points, const std::vector<int>& offsets, 
   if (!checkInput (points, offsets, false))
     return false;
   threads = threads < 1 ? 1 : threads;
-  const Eigen::Index n = points.rows (), chunk = Eigen::Index (inference_chunk_);
-  if (n <= chunk) {
-    run (points, offsets, nullptr, embedding, threads);
-    return true;
-  }
-  if (offsets.size () > 2) {
-    // A batch larger than a chunk: cloud by cloud, each chunked as it needs.
-    embedding.resize (n, config_.embedding_size);
-    Matrix part;
-    for (std::size_t b = 0; b + 1 < offsets.size (); ++b) {
-      const Eigen::Index begin = offsets[b], size = offsets[b + 1] - offsets[b];
-      embed (Matrix (points.middleRows (begin, size)), part, threads);
-      embedding.middleRows (begin, size) = part;
-    }
-    return true;
-  }
-  // Inference is per point but for the max-pool: pool the per-point features chunk by chunk,
-  // then compute them again, chunk by chunk, for the head. Memory is then chunk x the widest
-  // layer instead of points x it, for the per-point MLP run twice (a sixth more work with
-  // the default widths). The local support is of the whole cloud's neighbourhoods, found once.
-  Matrix ping, pong, part, pooled, support;
-  localTerm (points, offsets, nullptr, support, threads);
-  const auto chunkRows = [&] (const Matrix& rows, Eigen::Index begin) {
-    return rows.size () == 0 ? Matrix () : Matrix (rows.middleRows (begin, std::min (chunk, n - begin)));
+  // Inference is per point but for the max-pool. Every cloud is cut into blocks of at most a
+  // chunk of points, and each thread embeds one block at a time with products of its own, so
+  // that memory beyond the input, its local support and the embedding stays at threads x chunk
+  // x the widest layer, a block's layers stay in its core's cache, and no product waits for
+  // another thread. A cloud of one block is embedded in one pass; a larger one is pooled over
+  // its blocks first, then each block is embedded again with its cloud's global feature (the
+  // per-point MLP run twice: a sixth more work with the default widths).
+  struct Block
+  {
+    Eigen::Index begin, rows;
+    int cloud;
+    bool alone;  // the cloud's only block
   };
-  for (Eigen::Index begin = 0; begin < n; begin += chunk) {
-    const Matrix chunk_points = chunkRows (points, begin);
-    const Matrix chunk_max =
-        pointLayers (chunk_points, chunkRows (support, begin), nullptr, ping, pong, threads).colwise ().maxCoeff ();
-    pooled = begin == 0 ? chunk_max : Matrix (pooled.cwiseMax (chunk_max));
+  const int clouds = int (offsets.size ()) - 1;
+  const Eigen::Index chunk = Eigen::Index (inference_chunk_);
+  std::vector<Block> blocks;
+  for (int b = 0; b < clouds; ++b) {
+    const Eigen::Index begin = offsets[std::size_t (b)], end = offsets[std::size_t (b) + 1];
+    for (Eigen::Index first = begin; first < end; first += chunk)
+      blocks.push_back ({first, std::min (chunk, end - first), b, end - begin <= chunk});
   }
-  Matrix head_global;
-  globalLayers (pooled, nullptr, head_global, threads);
-  embedding.resize (n, config_.embedding_size);
-  for (Eigen::Index begin = 0; begin < n; begin += chunk) {
-    const Matrix chunk_points = chunkRows (points, begin);
-    const Matrix& features = pointLayers (chunk_points, chunkRows (support, begin), nullptr, ping, pong, threads);
-    headLayers (features, {0, int (chunk_points.rows ())}, head_global, nullptr, ping, pong, part, threads);
-    embedding.middleRows (begin, chunk_points.rows ()) = part;
+  Matrix support;
+  localTerm (points, offsets, nullptr, support, threads);
+  const Eigen::Index width = point_slots_.back ().out, count = Eigen::Index (blocks.size ());
+  Matrix block_max (count, width), head_global (clouds, head_slots_.front ().out);
+  embedding.resize (points.rows (), config_.embedding_size);
+  // pooling: the first pass, which only pools the blocks of clouds of several blocks.
+  const auto pass = [&] (bool pooling) {
+#pragma omp parallel num_threads(threads)
+    {
+      Matrix block_points, block_support, ping, pong, global, part;
+#pragma omp for schedule(dynamic)
+      for (Eigen::Index i = 0; i < count; ++i) {
+        const Block& block = blocks[std::size_t (i)];
+        if (!pooling && block.alone)
+          continue;
+        block_points = points.middleRows (block.begin, block.rows);
+        if (support.size () > 0)
+          block_support = support.middleRows (block.begin, block.rows);
+        const Matrix& features = pointLayers (block_points, block_support, nullptr, ping, pong, 1);
+        if (pooling) {
+          block_max.row (i) = features.colwise ().maxCoeff ();
+          if (!block.alone)
+            continue;
+          globalLayers (block_max.row (i), nullptr, global, 1);
+        }
+        else
+          global = head_global.row (block.cloud);
+        headLayers (features, {0, int (block.rows)}, global, nullptr, ping, pong, part, 1);
+        embedding.middleRows (block.begin, block.rows) = part;
+      }
+    }
+  };
+  pass (true);
+  if (std::all_of (blocks.begin (), blocks.end (), [] (const Block& block) { return block.alone; }))
+    return true;
+  Matrix pooled = Matrix::Constant (clouds, width, -std::numeric_limits<Scalar>::infinity ()), global;
+  for (Eigen::Index i = 0; i < count; ++i)
+    pooled.row (blocks[std::size_t (i)].cloud) =
+        pooled.row (blocks[std::size_t (i)].cloud).cwiseMax (block_max.row (i));
+  // Cloud by cloud, as a cloud of one block gets its global feature: a cloud's embedding
+  // does not depend on the batch it is in.
+  for (int b = 0; b < clouds; ++b) {
+    globalLayers (pooled.row (b), nullptr, global, 1);
+    head_global.row (b) = global;
   }
+  pass (false);
   return true;
 }
 
@@ -264,7 +310,7 @@ PointNet<Scalar>::forward (const Matrix& points, const std::vector<int>& offsets
 {
   if (!checkInput (points, offsets, true))
     return false;
-  run (points, offsets, &tape, tape.embedding, threads_);
+  run (points, offsets, tape, threads_);
   auto update = [this] (const std::vector<LayerSlots>& slots, const std::vector<BatchNormCache<Scalar>>& caches) {
     for (std::size_t l = 0; l < slots.size (); ++l) {
       BatchNormStats<Scalar> running = runningStats (slots[l]);
@@ -383,39 +429,32 @@ PointNet<Scalar>::headLayers (const Matrix& features, const std::vector<int>& of
 
 template <typename Scalar>
 void
-PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& embedding,
-                       int threads) const
+PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Tape& tape, int threads) const
 {
   const int clouds = int (offsets.size ()) - 1;
-  if (tape) {
-    tape->offsets = offsets;
-    tape->points = points;
-    tape->point_layers.resize (point_slots_.size ());
-    tape->global_layers.resize (global_slots_.size ());
-    tape->head_layers.resize (head_slots_.size ());
-  }
-  // Inference alternates between two buffers; training writes every layer into the tape
-  // (whose matrices keep their memory from one step to the next).
+  tape.offsets = offsets;
+  tape.points = points;
+  tape.point_layers.resize (point_slots_.size ());
+  tape.global_layers.resize (global_slots_.size ());
+  tape.head_layers.resize (head_slots_.size ());
+  // Every layer writes into the tape, whose matrices keep their memory from one step to the
+  // next; ping and pong are inference's.
   Matrix ping, pong, support;
-  localTerm (points, offsets, tape, support, threads);
-  const Matrix& features = pointLayers (points, support, tape, ping, pong, threads);  // pooled, and seen by the head
+  localTerm (points, offsets, &tape, support, threads);
+  const Matrix& features = pointLayers (points, support, &tape, ping, pong, threads);  // pooled, and seen by the head
   const Eigen::Index local_width = features.cols ();
-  Matrix pooled (clouds, local_width);
-  Eigen::MatrixXi argmax (clouds, local_width);
+  tape.pooled.resize (clouds, local_width);
+  tape.argmax.resize (clouds, local_width);
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (Eigen::Index c = 0; c < local_width; ++c)
     for (int b = 0; b < clouds; ++b) {
       Eigen::Index row;
-      pooled (b, c) = features.col (c).segment (offsets[b], offsets[b + 1] - offsets[b]).maxCoeff (&row);
-      argmax (b, c) = int (offsets[b] + row);
+      tape.pooled (b, c) = features.col (c).segment (offsets[b], offsets[b + 1] - offsets[b]).maxCoeff (&row);
+      tape.argmax (b, c) = int (offsets[b] + row);
     }
   Matrix head_global;
-  globalLayers (pooled, tape, head_global, threads);
-  headLayers (features, offsets, head_global, tape, ping, pong, embedding, threads);
-  if (tape) {
-    tape->argmax = std::move (argmax);
-    tape->pooled = std::move (pooled);
-  }
+  globalLayers (tape.pooled, &tape, head_global, threads);
+  headLayers (features, offsets, head_global, &tape, ping, pong, tape.embedding, threads);
 }
 
 template <typename Scalar>
@@ -425,6 +464,8 @@ PointNet<Scalar>::backward (Tape& tape, const Matrix& d_embedding, Matrix* d_poi
   // Every gradient goes into the tape's memory of the same shape: the gradient w.r.t. a
   // layer's activation replaces that activation once the next layer's weight gradient has
   // used it, and batchNormReluBackward turns it into the gradient w.r.t. z in place.
+  if (gradients_.size () != parameters_.size ())
+    zeroGradients ();
   const std::vector<int>& offsets = tape.offsets;
   const int clouds = int (offsets.size ()) - 1;
   const auto backward_hidden = [&] (const LayerSlots& s, BatchNormCache<Scalar>& cache) -> Matrix& {

@@ -123,7 +123,17 @@ public:
     Matrix embedding;        // points x embedding_size
   };
 
+  /** \brief A network of config's architecture (the default one, with PCL_ERROR, when config
+   * is invalid), initialised with seed 0.
+   */
   explicit PointNet (const PointNetConfig& config = PointNetConfig ());
+
+  /** \brief A network of config's architecture with these parameters and buffers, in the
+   * layout getParameters () and getBuffers () describe, as a model file holds them: nothing
+   * is drawn or copied. When config is invalid or a count does not match it, PCL_ERROR and
+   * the network of the first constructor.
+   */
+  PointNet (const PointNetConfig& config, std::vector<Scalar> parameters, std::vector<Scalar> buffers);
 
   const PointNetConfig&
   getConfig () const
@@ -157,6 +167,9 @@ public:
   {
     return parameters_;
   }
+  /** \brief The parameters' gradients, as many as the parameters once zeroGradients or
+   * backward has run; empty before (a network that only infers keeps none).
+   */
   std::vector<Scalar>&
   getGradients ()
   {
@@ -178,6 +191,7 @@ public:
     return buffers_;
   }
 
+  /** \brief Sets every gradient to 0 (allocating them the first time). */
   void
   zeroGradients ();
 
@@ -207,24 +221,28 @@ public:
   }
 
   /** \brief Inference on one cloud (points x 3) with running batch-norm statistics, on the
-   * given number of threads; keeps no intermediate results. A cloud of more points than
-   * getInferenceChunk () is embedded in chunks of that many, so that memory beyond the input
-   * and the embedding stays at a chunk times the widest layer whatever the cloud's size (the
-   * result is the same). Returns false (PCL_ERROR) on an empty or non-finite cloud.
+   * given number of threads; keeps no intermediate results. The cloud is embedded in blocks
+   * of at most getInferenceChunk () points, a thread to a block, so that memory beyond the
+   * input and the embedding stays at threads x chunk x the widest layer whatever the cloud's
+   * size; the result does not depend on the threads. Returns false (PCL_ERROR) on an empty or
+   * non-finite cloud.
    */
   bool
   embed (const Matrix& points, Matrix& embedding, int threads = 1) const;
 
   /** \brief Inference on a batch of clouds stacked in points (cloud b in rows offsets[b] to
-   * offsets[b + 1] - 1), each pooled on its own: the embeddings embed gives each cloud, in
-   * one pass of larger products (the frame choice's turned samples). Returns false
+   * offsets[b + 1] - 1), each pooled on its own: the embeddings embed gives each cloud, with
+   * the blocks of all clouds shared among the threads (the frame choice's turned samples, a
+   * block each with the default chunk). Returns false
    * (PCL_ERROR) on bad offsets, an empty cloud or non-finite points.
    */
   bool
   embed (const Matrix& points, const std::vector<int>& offsets, Matrix& embedding, int threads = 1) const;
 
-  /** \brief Points per chunk of embed (default 32768: a few hundred MB with the default
-   * widths); at least 1.
+  /** \brief Points per block of embed (default 512: 2 MB a thread with the default widths);
+   * at least 1. A cloud of more points is pooled over its blocks, then each block is
+   * embedded again, so the per-point MLP runs twice for it; the result is the same up to
+   * rounding.
    */
   void
   setInferenceChunk (std::size_t points)
@@ -282,12 +300,12 @@ private:
   BatchNormStats<Scalar>
   runningStats (const LayerSlots& slots);
 
-  /** \brief The one forward implementation: tape == nullptr is inference. */
+  /** \brief The training forward pass into the tape (forward without the running statistics). */
   void
-  run (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& embedding, int threads) const;
+  run (const Matrix& points, const std::vector<int>& offsets, Tape& tape, int threads) const;
 
-  // The three parts of run, which embed also calls chunk by chunk. Without a tape, layers
-  // write into whichever of ping and pong their input is not.
+  // The three parts of the forward pass, shared by run and embed (block by block). Without a
+  // tape, layers write into whichever of ping and pong their input is not.
   static Matrix&
   layerOutput (const Matrix* input, BatchNormCache<Scalar>* cache, Matrix& ping, Matrix& pong);
   const Matrix*
@@ -327,7 +345,7 @@ private:
   std::size_t local_weight_ = 0;  // offset of the local support directions, when local_radius > 0
   std::vector<Scalar> parameters_, gradients_, buffers_;
   int threads_ = 1;
-  std::size_t inference_chunk_ = std::size_t (1) << 15;
+  std::size_t inference_chunk_ = 512;
   BatchReducer<Scalar> reduce_;
 };
 
