@@ -7,9 +7,13 @@
 
 #include <Eigen/Geometry>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numeric>
+#include <thread>
 
 using namespace pcl::symmatch;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
@@ -54,6 +58,18 @@ bruteForce (const pcl::PointCloud<pcl::SymmatchSignature20>& source,
     }
   }
   return nearest;
+}
+
+// The threads of this process now (Linux: its tasks); 0 where that cannot be read.
+int
+processThreads ()
+{
+  std::error_code error;
+  int count = 0;
+  for (std::filesystem::directory_iterator it ("/proc/self/task", error), end; !error && it != end;
+       it.increment (error))
+    ++count;
+  return error ? 0 : count;
 }
 
 }  // namespace
@@ -270,4 +286,52 @@ TEST (SymmetryEstimation, ThePlaneOfAMapWithAFewWrongPairsStays)
   std::vector<int> identity (400);
   std::iota (identity.begin (), identity.end (), 0);
   EXPECT_FALSE (fitSymmetryPlane (cloud, identity, plane));
+}
+
+TEST (EmbeddingCorrespondenceEstimation, RunsOnNoMoreThreadsThanItIsGiven)
+{
+  if (processThreads () == 0)
+    GTEST_SKIP () << "no /proc/self/task to count threads in";
+  // A model that takes every path of the default one: the principal frame chosen by the
+  // vote, local support, and the search by products.
+  const PointNetConfig config{{16, 32}, {16}, {32}, 20, 0.1f};
+  InputNormalization normalization;
+  normalization.mode = InputNormalization::Mode::PRINCIPAL_FRAME;
+  const auto model = std::make_shared<EmbeddingModel> (config, normalization);
+  model->getNetwork ().initialize (3);
+  const auto unitRows = [] (Eigen::Index rows, unsigned seed) {
+    std::srand (seed);
+    Eigen::MatrixXf out = Eigen::MatrixXf::Random (rows, 20);
+    out.rowwise ().normalize ();
+    return out;
+  };
+  model->setReference (unitRows (4096, 1));
+  model->setTurnedReference (unitRows (7 * 4096, 2));
+  for (const unsigned threads : {1u, 2u}) {
+    EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
+    ASSERT_TRUE (matcher.setModel (model));
+    matcher.setNumberOfThreads (threads);
+    matcher.setInputSource (figure (1, 5000));
+    matcher.setInputTarget (figure (2, 5000));
+    // The match may use threads that already exist (the OpenMP pool of an earlier run in this
+    // process) or add workers up to the count it was given, the calling thread one of them;
+    // the watcher is one more.
+    const int before = processThreads ();
+    std::atomic<bool> done{false};
+    std::atomic<int> peak{0};
+    std::thread watcher ([&] {
+      while (!done) {
+        peak = std::max (peak.load (), processThreads ());
+        std::this_thread::sleep_for (std::chrono::microseconds (200));
+      }
+    });
+    pcl::Correspondences correspondences;
+    const bool computed = matcher.compute (correspondences);
+    done = true;
+    watcher.join ();
+    ASSERT_TRUE (computed);
+    EXPECT_EQ (correspondences.size (), 5000u);
+    EXPECT_LE (peak.load (), std::max (before, int (threads)) + 1)
+        << threads << " threads asked for, " << before << " before the match";
+  }
 }
