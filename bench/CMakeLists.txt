@@ -8,3 +8,7 @@ target_compile_definitions(bench_registration PRIVATE SYMMATCH_BENCH_DATA="${CMA
 # Not a Google Benchmark: peak memory is per process, one measurement per run.
 add_executable(bench_memory bench_memory.cpp)
 target_link_libraries(bench_memory PRIVATE pcl_symmatch_internal)
+# Not a Google Benchmark: the plain PCL program bench/compare_match.sh times the whole
+# pcl_symmatch_match process against.
+add_executable(bench_fpfh_match bench_fpfh_match.cpp)
+target_link_libraries(bench_fpfh_match PRIVATE ${PCL_LIBRARIES})
