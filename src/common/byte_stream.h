@@ -108,7 +108,8 @@ private:
 class ByteReader
 {
 public:
-  ByteReader (const std::string& bytes, std::string& error) : bytes_ (bytes), error_ (error) {}
+  ByteReader (const std::string& bytes, std::string& error) : ByteReader (bytes.data (), bytes.size (), error) {}
+  ByteReader (const char* data, std::size_t size, std::string& error) : data_ (data), size_ (size), error_ (error) {}
 
   static std::uint32_t
   decodeU32 (const char* p)
@@ -146,7 +147,7 @@ public:
   std::size_t
   remaining () const
   {
-    return bytes_.size () - position_;
+    return size_ - position_;
   }
 
   bool
@@ -163,7 +164,7 @@ public:
   {
     if (!skip (4, what))
       return false;
-    value = decodeU32 (bytes_.data () + position_ - 4);
+    value = decodeU32 (data_ + position_ - 4);
     return true;
   }
 
@@ -172,7 +173,7 @@ public:
   {
     if (!skip (8, what))
       return false;
-    value = decodeU64 (bytes_.data () + position_ - 8);
+    value = decodeU64 (data_ + position_ - 8);
     return true;
   }
 
@@ -192,7 +193,7 @@ public:
     std::uint64_t size;
     if (!u64 (size, what) || !skip (size, what))
       return false;
-    text.assign (bytes_.data () + position_ - size, size);
+    text.assign (data_ + position_ - size, size);
     return true;
   }
 
@@ -207,7 +208,7 @@ public:
       return truncated (what);
     values.resize (count);
     for (float& value : values) {
-      value = decodeF32 (bytes_.data () + position_);
+      value = decodeF32 (data_ + position_);
       position_ += 4;
     }
     return true;
@@ -221,7 +222,8 @@ private:
     return false;
   }
 
-  const std::string& bytes_;
+  const char* data_;
+  std::size_t size_;
   std::string& error_;
   std::size_t position_ = 0;
 };

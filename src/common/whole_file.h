@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace pcl {
@@ -21,6 +22,46 @@ openRegularFile (const std::string& path, std::string& error);
  */
 bool
 readWholeFile (const std::string& path, std::string& bytes, std::string& error);
+
+/** \brief A regular file's bytes, mapped read-only for the object's lifetime. A large file
+ * then costs neither a copy nor the first touch of the fresh memory a copy needs (about 2 ms
+ * per MB on some virtual machines: most of what reading a model took). The file must not be
+ * truncated while it is mapped; the library's own writers replace files whole.
+ */
+class MappedFile
+{
+public:
+  MappedFile () = default;
+  ~MappedFile ();
+  MappedFile (const MappedFile&) = delete;
+  MappedFile&
+  operator= (const MappedFile&) = delete;
+
+  /** \brief Maps the file at path, refusing what openRegularFile refuses; an empty file maps
+   * to no bytes. Returns false with error set as readWholeFile sets it.
+   */
+  bool
+  open (const std::string& path, std::string& error);
+
+  const char*
+  data () const
+  {
+    return data_;
+  }
+  std::size_t
+  size () const
+  {
+    return size_;
+  }
+
+private:
+  void
+  close ();
+
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+  void* mapping_ = nullptr;
+};
 
 }  // namespace symmatch
 }  // namespace pcl

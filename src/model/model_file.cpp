@@ -192,11 +192,11 @@ toWidth (std::uint32_t value, const char* name, int& width, std::string& error)
 }
 
 std::vector<float>
-decodeFloats (const std::string& bytes, std::size_t offset, std::size_t count)
+decodeFloats (const char* data, std::size_t offset, std::size_t count)
 {
   std::vector<float> values (count);
   for (std::size_t i = 0; i < count; ++i)
-    values[i] = ByteReader::decodeF32 (bytes.data () + offset + 4 * i);
+    values[i] = ByteReader::decodeF32 (data + offset + 4 * i);
   return values;
 }
 
@@ -259,18 +259,18 @@ serializeModel (const EmbeddingModel& model)
 }
 
 EmbeddingModel::Ptr
-deserializeModel (const std::string& bytes, std::string& error)
+deserializeModel (const char* data, std::size_t size, std::string& error)
 {
-  if (bytes.empty ()) {
+  if (size == 0) {
     error = "empty file";
     return nullptr;
   }
   // Magic and version first: a file of another kind or version is not "corrupted".
-  if (std::memcmp (bytes.data (), kMagic, std::min (bytes.size (), sizeof kMagic)) != 0) {
+  if (std::memcmp (data, kMagic, std::min (size, sizeof kMagic)) != 0) {
     error = "not a pcl_symmatch model file";
     return nullptr;
   }
-  ByteReader reader (bytes, error);
+  ByteReader reader (data, size, error);
   std::uint32_t version, header_size;
   if (!reader.skip (sizeof kMagic, "magic") || !reader.u32 (version, "format version"))
     return nullptr;
@@ -315,7 +315,7 @@ deserializeModel (const std::string& bytes, std::string& error)
   if (!reader.u32 (checksum, "checksum"))
     return nullptr;
 #ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
-  if (checksum != crc32 (bytes.data (), checksum_offset)) {
+  if (checksum != crc32 (data, checksum_offset)) {
     error = "corrupted (checksum mismatch)";
     return nullptr;
   }
@@ -350,10 +350,10 @@ deserializeModel (const std::string& bytes, std::string& error)
   InputNormalization normalization;
   normalization.mode = static_cast<InputNormalization::Mode> (mode);
   std::memcpy (&normalization.target_rms, &rms_bits, sizeof rms_bits);
-  std::vector<float> parameters = decodeFloats (bytes, offsets[0], counts[0]);
-  std::vector<float> buffers = decodeFloats (bytes, offsets[1], counts[1]);
-  const std::vector<float> reference = decodeFloats (bytes, offsets[2], counts[2]);
-  const std::vector<float> turned = decodeFloats (bytes, offsets[3], counts[3]);
+  std::vector<float> parameters = decodeFloats (data, offsets[0], counts[0]);
+  std::vector<float> buffers = decodeFloats (data, offsets[1], counts[1]);
+  const std::vector<float> reference = decodeFloats (data, offsets[2], counts[2]);
+  const std::vector<float> turned = decodeFloats (data, offsets[3], counts[3]);
   if (((version == kReferenceVersion || version == kTurnedReferenceVersion) && reference.empty ()) ||
       (version == kTurnedReferenceVersion && turned.empty ())) {
     error = "a version " + std::to_string (version) + " model file without " +
@@ -384,6 +384,12 @@ deserializeModel (const std::string& bytes, std::string& error)
   return model;
 }
 
+EmbeddingModel::Ptr
+deserializeModel (const std::string& bytes, std::string& error)
+{
+  return deserializeModel (bytes.data (), bytes.size (), error);
+}
+
 bool
 saveModel (const EmbeddingModel& model, const std::string& path, std::string& error)
 {
@@ -410,12 +416,12 @@ saveModel (const EmbeddingModel& model, const std::string& path, std::string& er
 EmbeddingModel::Ptr
 loadModel (const std::string& path, std::string& error)
 {
-  std::string bytes;
-  if (!readWholeFile (path, bytes, error)) {
+  MappedFile file;
+  if (!file.open (path, error)) {
     error = "'" + path + "': " + error;
     return nullptr;
   }
-  EmbeddingModel::Ptr model = deserializeModel (bytes, error);
+  EmbeddingModel::Ptr model = deserializeModel (file.data (), file.size (), error);
   if (!model)
     error = "'" + path + "': " + error;
   return model;

@@ -49,6 +49,13 @@ TEST_F (WholeFileTest, ReadsARegularFileWhole)
   std::string read = "previous", error;
   ASSERT_TRUE (readWholeFile (path ("file.bin"), read, error)) << error;
   EXPECT_EQ (bytes, read);
+  MappedFile mapped;
+  ASSERT_TRUE (mapped.open (path ("file.bin"), error)) << error;
+  EXPECT_EQ (bytes, std::string (mapped.data (), mapped.size ()));
+  // Opened again on another file, it maps that one.
+  write ("other.bin", "xyz");
+  ASSERT_TRUE (mapped.open (path ("other.bin"), error)) << error;
+  EXPECT_EQ ("xyz", std::string (mapped.data (), mapped.size ()));
 }
 
 TEST_F (WholeFileTest, AnEmptyFileIsReadAsNoBytes)
@@ -57,6 +64,10 @@ TEST_F (WholeFileTest, AnEmptyFileIsReadAsNoBytes)
   std::string read = "previous", error;
   ASSERT_TRUE (readWholeFile (path ("empty"), read, error)) << error;
   EXPECT_TRUE (read.empty ());
+  MappedFile mapped;
+  ASSERT_TRUE (mapped.open (path ("empty"), error)) << error;
+  EXPECT_EQ (mapped.size (), 0u);
+  EXPECT_NE (mapped.data (), nullptr);
 }
 
 TEST_F (WholeFileTest, AMissingFileCannotBeOpened)
@@ -66,6 +77,9 @@ TEST_F (WholeFileTest, AMissingFileCannotBeOpened)
   EXPECT_EQ ("cannot open: No such file or directory", error);
   EXPECT_EQ (-1, openRegularFile (path ("missing"), error));
   EXPECT_EQ ("cannot open: No such file or directory", error);
+  MappedFile mapped;
+  EXPECT_FALSE (mapped.open (path ("missing"), error));
+  EXPECT_EQ ("cannot open: No such file or directory", error);
 }
 
 TEST_F (WholeFileTest, ADirectoryIsRefused)
@@ -74,6 +88,9 @@ TEST_F (WholeFileTest, ADirectoryIsRefused)
   EXPECT_FALSE (readWholeFile (directory_.path (), read, error));
   EXPECT_EQ ("cannot read: not a regular file", error);
   EXPECT_EQ (-1, openRegularFile (directory_.path (), error));
+  MappedFile mapped;
+  EXPECT_FALSE (mapped.open (directory_.path (), error));
+  EXPECT_EQ ("cannot read: not a regular file", error);
 }
 
 TEST_F (WholeFileTest, AFifoIsRefusedWithoutWaitingForAWriter)
@@ -85,6 +102,8 @@ TEST_F (WholeFileTest, AFifoIsRefusedWithoutWaitingForAWriter)
   EXPECT_TRUE (test::returnsWithoutAWriter (path ("fifo"), [&] {
     read_ok = readWholeFile (path ("fifo"), read, error);
     fd = openRegularFile (path ("fifo"), error);
+    MappedFile mapped;
+    read_ok = mapped.open (path ("fifo"), error) || read_ok;
   }));
   EXPECT_FALSE (read_ok);
   EXPECT_EQ (-1, fd);

@@ -2,6 +2,7 @@
 
 #include <pcl/symmatch/embedding_model.h>
 
+#include <cstddef>
 #include <string>
 
 namespace pcl {
@@ -31,6 +32,12 @@ serializeModel (const EmbeddingModel& model);
 EmbeddingModel::Ptr
 deserializeModel (const std::string& bytes, std::string& error);
 
+/** \brief deserializeModel of the size bytes at data (a mapped file, a buffer of the
+ * caller's).
+ */
+EmbeddingModel::Ptr
+deserializeModel (const char* data, std::size_t size, std::string& error);
+
 /** \brief Writes the model to path atomically: a temporary file in the same directory
  * (path + ".tmp.XXXXXX") is written, flushed, fsync'ed and renamed over path, so path
  * holds either its previous content or the complete new model. A new file gets mode
@@ -44,7 +51,8 @@ saveModel (const EmbeddingModel& model, const std::string& path, std::string& er
 
 /** \brief Reads and validates a model file (see deserializeModel). Returns nullptr with
  * error set to a one-line reason (prefixed by the path) on any failure; a directory, FIFO or
- * device is refused at once, without waiting for a writer.
+ * device is refused at once, without waiting for a writer. The file is read by mapping it,
+ * and must not be truncated while it loads (saveModel replaces a file whole).
  */
 EmbeddingModel::Ptr
 loadModel (const std::string& path, std::string& error);
