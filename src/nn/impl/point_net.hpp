@@ -264,7 +264,10 @@ PointNet<Scalar>::embed (const Matrix& points, const std::vector<int>& offsets, 
   const auto pass = [&] (bool pooling) {
 #pragma omp parallel num_threads(threads)
     {
-      Matrix block_points, block_support, ping, pong, global, part;
+      // Each layer's output keeps its memory from one block to the next (equal blocks reuse it):
+      // fresh memory costs its first touch, which on some machines is most of a layer's time.
+      Matrix block_points, block_support, global, part;
+      std::vector<Matrix> outputs (point_slots_.size () + head_slots_.size ());
 #pragma omp for schedule(dynamic)
       for (Eigen::Index i = 0; i < count; ++i) {
         const Block& block = blocks[std::size_t (i)];
@@ -273,7 +276,7 @@ PointNet<Scalar>::embed (const Matrix& points, const std::vector<int>& offsets, 
         block_points = points.middleRows (block.begin, block.rows);
         if (support.size () > 0)
           block_support = support.middleRows (block.begin, block.rows);
-        const Matrix& features = pointLayers (block_points, block_support, nullptr, ping, pong, 1);
+        const Matrix& features = pointLayers (block_points, block_support, nullptr, outputs, 1);
         if (pooling) {
           block_max.row (i) = features.colwise ().maxCoeff ();
           if (!block.alone)
@@ -282,7 +285,7 @@ PointNet<Scalar>::embed (const Matrix& points, const std::vector<int>& offsets, 
         }
         else
           global = head_global.row (block.cloud);
-        headLayers (features, {0, int (block.rows)}, global, nullptr, ping, pong, part, 1);
+        headLayers (features, {0, int (block.rows)}, global, nullptr, outputs, part, 1);
         embedding.middleRows (block.begin, block.rows) = part;
       }
     }
@@ -325,9 +328,9 @@ PointNet<Scalar>::forward (const Matrix& points, const std::vector<int>& offsets
 
 template <typename Scalar>
 typename PointNet<Scalar>::Matrix&
-PointNet<Scalar>::layerOutput (const Matrix* input, BatchNormCache<Scalar>* cache, Matrix& ping, Matrix& pong)
+PointNet<Scalar>::layerOutput (std::size_t layer, BatchNormCache<Scalar>* cache, std::vector<Matrix>& outputs)
 {
-  return cache ? cache->normalized : input == &ping ? pong : ping;
+  return cache ? cache->normalized : outputs[layer];
 }
 
 template <typename Scalar>
@@ -367,13 +370,13 @@ PointNet<Scalar>::localTerm (const Matrix& points, const std::vector<int>& offse
 
 template <typename Scalar>
 const typename PointNet<Scalar>::Matrix&
-PointNet<Scalar>::pointLayers (const Matrix& points, const Matrix& support, Tape* tape, Matrix& ping, Matrix& pong,
+PointNet<Scalar>::pointLayers (const Matrix& points, const Matrix& support, Tape* tape, std::vector<Matrix>& outputs,
                                int threads) const
 {
   const Matrix* x = &points;
   for (std::size_t l = 0; l < point_slots_.size (); ++l) {
     BatchNormCache<Scalar>* c = tape ? &tape->point_layers[l] : nullptr;
-    Matrix& z = layerOutput (x, c, ping, pong);
+    Matrix& z = layerOutput (l, c, outputs);
     linearForward (*x, linear (point_slots_[l]), z, threads, false);
     if (l == 0 && config_.local_radius > 0.0f)
       z += support;
@@ -404,11 +407,12 @@ PointNet<Scalar>::globalLayers (const Matrix& pooled, Tape* tape, Matrix& head_g
 template <typename Scalar>
 void
 PointNet<Scalar>::headLayers (const Matrix& features, const std::vector<int>& offsets, const Matrix& head_global,
-                              Tape* tape, Matrix& ping, Matrix& pong, Matrix& embedding, int threads) const
+                              Tape* tape, std::vector<Matrix>& outputs, Matrix& embedding, int threads) const
 {
   const LayerSlots& first = head_slots_.front ();
   BatchNormCache<Scalar>* c0 = tape ? &tape->head_layers[0] : nullptr;
-  Matrix& z0 = layerOutput (&features, c0, ping, pong);
+  const std::size_t first_layer = point_slots_.size ();
+  Matrix& z0 = layerOutput (first_layer, c0, outputs);
   z0.resize (features.rows (), first.out);
   multiply (features, linear (first).weight.leftCols (features.cols ()).transpose (), z0, Scalar (1), Scalar (0),
             threads);
@@ -417,7 +421,7 @@ PointNet<Scalar>::headLayers (const Matrix& features, const std::vector<int>& of
   const Matrix* x = activate (first, z0, c0, threads);
   for (std::size_t l = 1; l < head_slots_.size (); ++l) {
     BatchNormCache<Scalar>* c = tape ? &tape->head_layers[l] : nullptr;
-    Matrix& z = layerOutput (x, c, ping, pong);
+    Matrix& z = layerOutput (first_layer + l, c, outputs);
     linearForward (*x, linear (head_slots_[l]), z, threads, false);
     x = activate (head_slots_[l], z, c, threads);
   }
@@ -438,10 +442,11 @@ PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Ta
   tape.global_layers.resize (global_slots_.size ());
   tape.head_layers.resize (head_slots_.size ());
   // Every layer writes into the tape, whose matrices keep their memory from one step to the
-  // next; ping and pong are inference's.
-  Matrix ping, pong, support;
+  // next; outputs are inference's.
+  Matrix support;
+  std::vector<Matrix> outputs;
   localTerm (points, offsets, &tape, support, threads);
-  const Matrix& features = pointLayers (points, support, &tape, ping, pong, threads);  // pooled, and seen by the head
+  const Matrix& features = pointLayers (points, support, &tape, outputs, threads);  // pooled, and seen by the head
   const Eigen::Index local_width = features.cols ();
   tape.pooled.resize (clouds, local_width);
   tape.argmax.resize (clouds, local_width);
@@ -454,7 +459,7 @@ PointNet<Scalar>::run (const Matrix& points, const std::vector<int>& offsets, Ta
     }
   Matrix head_global;
   globalLayers (tape.pooled, &tape, head_global, threads);
-  headLayers (features, offsets, head_global, &tape, ping, pong, tape.embedding, threads);
+  headLayers (features, offsets, head_global, &tape, outputs, tape.embedding, threads);
 }
 
 template <typename Scalar>

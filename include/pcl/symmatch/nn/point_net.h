@@ -305,9 +305,9 @@ private:
   run (const Matrix& points, const std::vector<int>& offsets, Tape& tape, int threads) const;
 
   // The three parts of the forward pass, shared by run and embed (block by block). Without a
-  // tape, layers write into whichever of ping and pong their input is not.
+  // tape, layer l writes into outputs[l] (the per-point layers, then the head's).
   static Matrix&
-  layerOutput (const Matrix* input, BatchNormCache<Scalar>* cache, Matrix& ping, Matrix& pong);
+  layerOutput (std::size_t layer, BatchNormCache<Scalar>* cache, std::vector<Matrix>& outputs);
   const Matrix*
   activate (const LayerSlots& slots, Matrix& z, BatchNormCache<Scalar>* cache, int threads) const;
   /** \brief The local support directions (first width x 3, row-major) in the parameters. */
@@ -318,11 +318,12 @@ private:
    */
   void
   localTerm (const Matrix& points, const std::vector<int>& offsets, Tape* tape, Matrix& support, int threads) const;
-  /** \brief The per-point MLP; the last per-point feature (in ping, pong or the tape). support:
+  /** \brief The per-point MLP; the last per-point feature (in outputs or the tape). support:
    * localTerm's rows of these points (ignored without local support).
    */
   const Matrix&
-  pointLayers (const Matrix& points, const Matrix& support, Tape* tape, Matrix& ping, Matrix& pong, int threads) const;
+  pointLayers (const Matrix& points, const Matrix& support, Tape* tape, std::vector<Matrix>& outputs,
+               int threads) const;
   /** \brief The global MLP on the pooled features (one row per cloud), times the first head
    * layer's weights for the global part.
    */
@@ -333,7 +334,7 @@ private:
    */
   void
   headLayers (const Matrix& features, const std::vector<int>& offsets, const Matrix& head_global, Tape* tape,
-              Matrix& ping, Matrix& pong, Matrix& embedding, int threads) const;
+              std::vector<Matrix>& outputs, Matrix& embedding, int threads) const;
 
   /** \brief Validates a batch; needs_batch_stats adds the training-mode size rules. */
   bool
