@@ -260,7 +260,8 @@ PointNet<Scalar>::embed (const Matrix& points, const std::vector<int>& offsets, 
   const Eigen::Index width = point_slots_.back ().out, count = Eigen::Index (blocks.size ());
   Matrix block_max (count, width), head_global (clouds, head_slots_.front ().out);
   embedding.resize (points.rows (), config_.embedding_size);
-  // pooling: the first pass, which only pools the blocks of clouds of several blocks.
+  // pass (true) pools every block and embeds the clouds of one block; pass (false) embeds
+  // the blocks of the other clouds with their clouds' global features.
   const auto pass = [&] (bool pooling) {
 #pragma omp parallel num_threads(threads)
     {
