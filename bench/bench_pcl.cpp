@@ -10,12 +10,10 @@
 #include <pcl/symmatch/point_types.h>
 #include <pcl/symmatch/shape_io.h>
 
-#include <pcl/common/common.h>
-#include <pcl/features/fpfh_omp.h>
-#include <pcl/features/normal_3d_omp.h>
+#include "pcl_reference.h"
+
 #include <pcl/features/shot_omp.h>
 #include <pcl/io/pcd_io.h>
-#include <pcl/registration/correspondence_estimation.h>
 
 #include <benchmark/benchmark.h>
 
@@ -37,26 +35,6 @@ figureCloud (std::uint64_t pose)
   const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
   figure.computeCloud (FigurePose::randomPose (pose), *cloud);
   return cloud;
-}
-
-// PCL's descriptors get the radius the comparison is defined with: 5% of the bounding-box diagonal.
-float
-radius (const pcl::PointCloud<pcl::PointXYZ>& cloud)
-{
-  pcl::PointXYZ low, high;
-  pcl::getMinMax3D (cloud, low, high);
-  return 0.05f * (high.getVector3fMap () - low.getVector3fMap ()).norm ();
-}
-
-pcl::PointCloud<pcl::Normal>::Ptr
-normals (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud)
-{
-  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> estimation (kThreads);
-  estimation.setInputCloud (cloud);
-  estimation.setRadiusSearch (radius (*cloud));
-  const auto out = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
-  estimation.compute (*out);
-  return out;
 }
 
 pcl::PointCloud<pcl::SymmatchSignature20>::Ptr
@@ -160,20 +138,7 @@ BM_Normals (benchmark::State& state)
 {
   const auto cloud = figureCloud (1);
   for (auto _ : state)
-    benchmark::DoNotOptimize (normals (cloud)->data ());
-}
-
-/** \brief Normals and FPFH of a cloud, as a PCL program computes them. */
-pcl::PointCloud<pcl::FPFHSignature33>::Ptr
-normalsAndFPFH (const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud)
-{
-  pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fpfh (kThreads);
-  fpfh.setInputCloud (cloud);
-  fpfh.setInputNormals (normals (cloud));
-  fpfh.setRadiusSearch (radius (*cloud));
-  const auto out = std::make_shared<pcl::PointCloud<pcl::FPFHSignature33>> ();
-  fpfh.compute (*out);
-  return out;
+    benchmark::DoNotOptimize (bench::normals (cloud, kThreads)->data ());
 }
 
 void
@@ -181,7 +146,7 @@ BM_NormalsAndFPFH (benchmark::State& state)
 {
   const auto cloud = figureCloud (1);
   for (auto _ : state)
-    benchmark::DoNotOptimize (normalsAndFPFH (cloud)->data ());
+    benchmark::DoNotOptimize (bench::normalsAndFPFH (cloud, kThreads)->data ());
 }
 
 void
@@ -191,8 +156,8 @@ BM_NormalsAndSHOT (benchmark::State& state)
   for (auto _ : state) {
     pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> shot (kThreads);
     shot.setInputCloud (cloud);
-    shot.setInputNormals (normals (cloud));
-    shot.setRadiusSearch (radius (*cloud));
+    shot.setInputNormals (bench::normals (cloud, kThreads));
+    shot.setRadiusSearch (bench::radius (*cloud));
     pcl::PointCloud<pcl::SHOT352> out;
     shot.compute (out);
     benchmark::DoNotOptimize (out.data ());
@@ -314,13 +279,9 @@ BM_MatchFPFHFromFiles (benchmark::State& state)
         state.SkipWithError ("a figure file cannot be read");
         return;
       }
-      descriptors[c] = normalsAndFPFH (cloud);
+      descriptors[c] = bench::normalsAndFPFH (cloud, kThreads);
     }
-    pcl::registration::CorrespondenceEstimation<pcl::FPFHSignature33, pcl::FPFHSignature33> search;
-    search.setInputSource (descriptors[0]);
-    search.setInputTarget (descriptors[1]);
-    pcl::Correspondences correspondences;
-    search.determineCorrespondences (correspondences);
+    const pcl::Correspondences correspondences = bench::matchFPFH (descriptors[0], descriptors[1]);
     benchmark::DoNotOptimize (correspondences.data ());
   }
 }
