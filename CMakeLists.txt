@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SYMMATCH_NATIVE "Compile the matrix products for the build machine's CPU (-march=native)" ON)
+set(SYMMATCH_BLAS "Eigen" CACHE STRING
+  "Who computes the dense matrix products: Eigen (built in) or OpenBLAS (its OpenMP build; doc/benchmarks.md)")
+set_property(CACHE SYMMATCH_BLAS PROPERTY STRINGS Eigen OpenBLAS)
 option(SYMMATCH_BUILD_TESTS "Build the gtest suites" ON)
 option(SYMMATCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SYMMATCH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

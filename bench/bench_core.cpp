@@ -1,6 +1,7 @@
 // Speed of the numeric core: inference, the first layer's local support, the supervised and
 // unsupervised training steps, the drawing of a training batch, and the large float matrix
-// product they are measured against, all in one process.
+// product they are measured against (with the products of one block of inference), all in one
+// process.
 //
 //   build/bench/bench_core --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //
@@ -85,6 +86,24 @@ BM_Gemm2000 (benchmark::State& state)
     benchmark::DoNotOptimize (c.data ());
   }
   setRates (state, 2.0 * 2000.0 * 2000.0 * 2000.0);
+}
+
+/** \brief One layer's product for a block of inference's (512 points, range (0) features in,
+ * range (1) out), on one thread as each block is computed: the shapes inference is made of.
+ */
+void
+BM_GemmBlock (benchmark::State& state)
+{
+  const int in = int (state.range (0)), out = int (state.range (1));
+  Random random (3);
+  const MatrixT<float> x = MatrixT<float>::NullaryExpr (512, in, [&] { return float (random.uniform (-1, 1)); });
+  const MatrixT<float> w = MatrixT<float>::NullaryExpr (out, in, [&] { return float (random.uniform (-1, 1)); });
+  MatrixT<float> z (512, out);
+  for (auto _ : state) {
+    multiply (x, w.transpose (), z, 1.0f, 0.0f, 1);
+    benchmark::DoNotOptimize (z.data ());
+  }
+  setRates (state, 2.0 * 512.0 * in * out);
 }
 
 /** \brief Times model.embed of cloud and reports its rates. */
@@ -261,6 +280,13 @@ BM_UnsupervisedStep (benchmark::State& state)
 }  // namespace
 
 BENCHMARK (BM_Gemm2000)->Unit (benchmark::kMillisecond)->UseRealTime ();
+BENCHMARK (BM_GemmBlock)
+    ->Args ({3, 64})
+    ->Args ({64, 64})
+    ->Args ({128, 1024})
+    ->Args ({1024, 512})
+    ->Args ({256, 20})
+    ->UseRealTime ();
 BENCHMARK (BM_Inference)
     ->Args ({5000, 512})
     ->Args ({5000, 2500})
@@ -282,7 +308,8 @@ main (int argc, char** argv)
 {
   benchmark::Initialize (&argc, argv);
   gemm_rate = measureGemm (2000, 7);
-  std::printf ("reference: 2000^3 float product, %d threads, median of 7: %.1f GFLOP/s\n", kThreads, gemm_rate * 1e-9);
+  std::printf ("products: %s\nreference: 2000^3 float product, %d threads, median of 7: %.1f GFLOP/s\n", gemmBackend (),
+               kThreads, gemm_rate * 1e-9);
   benchmark::RunSpecifiedBenchmarks ();
   benchmark::Shutdown ();
   return 0;

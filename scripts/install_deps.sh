@@ -13,6 +13,7 @@ PACKAGES=(
   mpi-default-dev
   mpi-default-bin  # mpirun: data-parallel training and its test
   libspectra-dev  # header-only eigensolver on top of Eigen
+  libopenblas-openmp-dev  # the products' other backend (SYMMATCH_BLAS=OpenBLAS), built by scripts/test.sh
 )
 # Extra packages for one purpose (scripts/fuzz.sh: clang) may be named as arguments.
 PACKAGES+=("$@")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The project's test command: install deps, configure (Release), build, run ctest; then
-# build the sanitizer configuration (AddressSanitizer + UBSan) and run its part of the suite
-# there (label sanitize_ci; doc/robustness.md). SYMMATCH_SANITIZE_ALL=1 runs the whole suite
+# build the sanitizer configuration (AddressSanitizer + UBSan, products by OpenBLAS) and run
+# its part of the suite there (label sanitize_ci; doc/robustness.md). SYMMATCH_SANITIZE_ALL=1 runs the whole suite
 # there instead; SYMMATCH_SANITIZE_ALL=0 leaves the sanitizer build out.
 # Build dirs: build/ and build-sanitize/ under the repo root, or $SYMMATCH_BUILD_DIR and
 # $SYMMATCH_SANITIZE_BUILD_DIR. Exits non-zero if any test fails.
@@ -27,9 +27,10 @@ ctest --test-dir "$BUILD_DIR" -j"$JOBS" --output-on-failure --timeout 600
 # of -O2's time for a tenth more test time, and a unity build compiles the library's sources
 # in batches, each of PCL's and Eigen's instantiations once per batch instead of once per
 # source. The Release build above stays one source at a time, so a missing include still
-# fails there.
+# fails there. It computes its products with OpenBLAS (SYMMATCH_BLAS), so that the suites of
+# the numeric core run on both backends, Eigen (the default) above and OpenBLAS here.
 cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DCMAKE_UNITY_BUILD=ON -DSYMMATCH_SANITIZE=ON -DSYMMATCH_BUILD_BENCHMARKS=OFF
+  -DCMAKE_UNITY_BUILD=ON -DSYMMATCH_SANITIZE=ON -DSYMMATCH_BUILD_BENCHMARKS=OFF -DSYMMATCH_BLAS=OpenBLAS
 # Whole stacks, so that the suppressions (Open MPI's own allocations) match.
 export LSAN_OPTIONS="suppressions=$ROOT/test/lsan.supp:fast_unwind_on_malloc=0"
 export UBSAN_OPTIONS="print_stacktrace=1"

@@ -9,6 +9,27 @@ set_target_properties(pcl_symmatch_kernels PROPERTIES CXX_VISIBILITY_PRESET hidd
 if(SYMMATCH_NATIVE)
   target_compile_options(pcl_symmatch_kernels PRIVATE -march=native)
 endif()
+if(SYMMATCH_BLAS STREQUAL "OpenBLAS")
+  find_package(OpenBLAS CONFIG REQUIRED)
+  # Only the OpenMP build takes each call's thread count from its caller (gemm.cpp); the
+  # pthreads build would run every product on all cores, beside the caller's own threads.
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_INCLUDES ${OpenBLAS_INCLUDE_DIRS})
+  set(CMAKE_REQUIRED_LIBRARIES ${OpenBLAS_LIBRARIES})
+  check_cxx_source_runs("#include <cblas.h>\nint main () { return openblas_get_parallel () == 2 ? 0 : 1; }"
+    SYMMATCH_OPENBLAS_IS_OPENMP)
+  unset(CMAKE_REQUIRED_INCLUDES)
+  unset(CMAKE_REQUIRED_LIBRARIES)
+  if(NOT SYMMATCH_OPENBLAS_IS_OPENMP)
+    message(FATAL_ERROR "SYMMATCH_BLAS=OpenBLAS needs OpenBLAS's OpenMP build (Debian: libopenblas-openmp-dev); "
+      "${OpenBLAS_LIBRARIES} is another")
+  endif()
+  target_compile_definitions(pcl_symmatch_kernels PRIVATE SYMMATCH_OPENBLAS)
+  target_include_directories(pcl_symmatch_kernels SYSTEM PRIVATE ${OpenBLAS_INCLUDE_DIRS})
+  target_link_libraries(pcl_symmatch_kernels PRIVATE ${OpenBLAS_LIBRARIES})
+elseif(NOT SYMMATCH_BLAS STREQUAL "Eigen")
+  message(FATAL_ERROR "SYMMATCH_BLAS is Eigen or OpenBLAS, not '${SYMMATCH_BLAS}'")
+endif()
 # GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics headers.
 target_compile_options(pcl_symmatch_kernels PRIVATE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 

@@ -40,6 +40,8 @@ foreach(suite ${SYMMATCH_TEST_SUITES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600 LABELS "${labels}")
 endforeach()
+# test_gemm checks that the products are computed by the backend the build chose.
+target_compile_definitions(test_gemm PRIVATE SYMMATCH_BLAS="${SYMMATCH_BLAS}")
 # test_model_file writes every shipped model back and compares the bytes.
 target_compile_definitions(test_model_file PRIVATE SYMMATCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
 # The programs' own library (apps/support/).

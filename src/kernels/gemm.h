@@ -35,6 +35,12 @@ PCL_SYMMATCH_KERNEL_API void
 gemm (Eigen::Index m, Eigen::Index n, double alpha, const GemmOperand<double>& a, const GemmOperand<double>& b,
       double beta, double* c, Eigen::Index ldc, int threads);
 
+/** \brief Who computes the products, for reports: "Eigen x.y.z", or OpenBLAS's version, build and
+ * kernels when the build chose it (SYMMATCH_BLAS=OpenBLAS).
+ */
+PCL_SYMMATCH_KERNEL_API const char*
+gemmBackend ();
+
 namespace detail {
 
 template <typename Derived>

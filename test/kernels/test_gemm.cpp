@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <limits>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -26,6 +27,11 @@ randomMatrix (Eigen::Index rows, Eigen::Index cols, unsigned seed)
 }
 
 }  // namespace
+
+TEST (Gemm, ComputesWithTheBackendTheBuildChose)
+{
+  EXPECT_EQ (std::string (gemmBackend ()).rfind (SYMMATCH_BLAS " ", 0), 0u) << gemmBackend ();
+}
 
 TEST (Gemm, MatchesEigensProductForEveryLayout)
 {
