@@ -140,8 +140,8 @@ const char*
 gemmBackend ()
 {
 #ifdef SYMMATCH_OPENBLAS
-  static const std::string name =
-      std::string ("OpenBLAS ") + openblas_get_config () + ", kernels for " + openblas_get_corename ();
+  // The configuration begins with "OpenBLAS" and its version.
+  static const std::string name = std::string (openblas_get_config ()) + ", kernels for " + openblas_get_corename ();
 #else
   static const std::string name = "Eigen " + std::to_string (EIGEN_WORLD_VERSION) + "." +
                                   std::to_string (EIGEN_MAJOR_VERSION) + "." + std::to_string (EIGEN_MINOR_VERSION);
