@@ -1,7 +1,7 @@
 // Speed of the numeric core: inference, the first layer's local support, the supervised and
 // unsupervised training steps, the drawing of a training batch, and the large float matrix
-// product they are measured against (with the products of one block of inference), all in one
-// process.
+// product they are measured against (with the products of one block of inference), and how
+// inference and a supervised step scale with points and threads, all in one process.
 //
 //   build/bench/bench_core --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //
@@ -106,13 +106,14 @@ BM_GemmBlock (benchmark::State& state)
   setRates (state, 2.0 * 512.0 * in * out);
 }
 
-/** \brief Times model.embed of cloud and reports its rates. */
+/** \brief Times model.embed of cloud on threads threads and reports its rates. */
 void
-timeEmbedding (benchmark::State& state, const EmbeddingModel& model, const Eigen::MatrixXf& cloud)
+timeEmbedding (benchmark::State& state, const EmbeddingModel& model, const Eigen::MatrixXf& cloud,
+               int threads = kThreads)
 {
   Eigen::MatrixXf embedding;
   for (auto _ : state) {
-    if (!model.embed (cloud, embedding, kThreads))
+    if (!model.embed (cloud, embedding, threads))
       state.SkipWithError ("embedding failed");
     benchmark::DoNotOptimize (embedding.data ());
   }
@@ -131,6 +132,18 @@ BM_Inference (benchmark::State& state)
   model.getNetwork ().setInferenceChunk (std::size_t (state.range (1)));
   Random random (3);
   timeEmbedding (state, model, randomCloud (int (state.range (0)), random));
+}
+
+/** \brief Inference on one cloud of range (0) points on range (1) threads, in the default
+ * blocks: how inference scales.
+ */
+void
+BM_InferenceScaling (benchmark::State& state)
+{
+  EmbeddingModel model;
+  model.getNetwork ().initialize (3);
+  Random random (3);
+  timeEmbedding (state, model, randomCloud (int (state.range (0)), random), int (state.range (1)));
 }
 
 /** \brief Inference on a synthetic figure of range (0) points, in the training frame's scale,
@@ -185,9 +198,9 @@ BM_LocalSupport (benchmark::State& state)
  * the commutativity loss gathers as a body's symmetry does.
  */
 std::vector<TrainingShape>
-figureShapes (int count)
+figureShapes (int count, int vertices = 5000)
 {
-  const SyntheticFigure figure (FigureProportions (), 5000, 3);
+  const SyntheticFigure figure (FigureProportions (), vertices, 3);
   std::vector<TrainingShape> shapes (count);
   for (int s = 0; s < count; ++s) {
     DatasetShape shape;
@@ -238,12 +251,15 @@ BM_DrawBatch (benchmark::State& state)
     benchmark::DoNotOptimize (drawBatch (shapes, 8, 3000, random).data ());
 }
 
+/** \brief Steps of objective on 8 pairs of n points each, on threads threads; reports the rates
+ * and the memory a step is estimated to hold (GB, TrainingStep::stepBytes).
+ */
 void
-trainingStep (benchmark::State& state, Objective objective)
+trainingStep (benchmark::State& state, Objective objective, int n, int threads)
 {
   PointNet<float> network;
   network.initialize (4);
-  network.setNumberOfThreads (kThreads);
+  network.setNumberOfThreads (threads);
   LossOptions options;
   options.objective = objective;
   options.gamma = defaultGamma (objective);
@@ -251,30 +267,40 @@ trainingStep (benchmark::State& state, Objective objective)
   Adam<float> adam (network.getParameters ().size (), Adam<float>::Options ());
   Random random (6);
   // A new batch each step, as in training; drawn beforehand, since BM_DrawBatch times that.
-  const std::vector<TrainingShape> shapes = figureShapes (8);
+  const std::vector<TrainingShape> shapes = figureShapes (8, std::max (5000, n));
   std::vector<std::vector<TrainingPair<float>>> batches;
   for (int b = 0; b < 4; ++b)
-    batches.push_back (drawBatch (shapes, 8, 3000, random));
+    batches.push_back (drawBatch (shapes, 8, n, random));
   LossValues values;
   step.step (batches[0], adam, values);  // the first step allocates the buffers the others reuse
   std::size_t next = 1;
   for (auto _ : state)
     if (!step.step (batches[next++ % batches.size ()], adam, values))
       state.SkipWithError ("training step failed");
-  setRates (state, step.stepFlops (8, 3000));
+  setRates (state, step.stepFlops (8, std::size_t (n)));
   state.counters["loss"] = values.total;
+  state.counters["GB"] = step.stepBytes (8, std::size_t (n)) * 1e-9;
 }
 
 void
 BM_SupervisedStep (benchmark::State& state)
 {
-  trainingStep (state, Objective::SUP);
+  trainingStep (state, Objective::SUP, 3000, kThreads);
 }
 
 void
 BM_UnsupervisedStep (benchmark::State& state)
 {
-  trainingStep (state, Objective::UNSUP);
+  trainingStep (state, Objective::UNSUP, 3000, kThreads);
+}
+
+/** \brief Supervised steps on 8 pairs of range (0) points on range (1) threads: how training
+ * scales.
+ */
+void
+BM_SupervisedStepScaling (benchmark::State& state)
+{
+  trainingStep (state, Objective::SUP, int (state.range (0)), int (state.range (1)));
 }
 
 }  // namespace
@@ -302,6 +328,16 @@ BENCHMARK (BM_DrawBatch)->Unit (benchmark::kMillisecond)->UseRealTime ();
 // over minutes, so a repetition averages 10 steps, as a training run's figure averages many.
 BENCHMARK (BM_SupervisedStep)->Unit (benchmark::kMillisecond)->UseRealTime ()->Iterations (10);
 BENCHMARK (BM_UnsupervisedStep)->Unit (benchmark::kMillisecond)->UseRealTime ()->Iterations (10);
+// How time goes with the point count and the threads (doc/benchmarks.md, "Scaling").
+BENCHMARK (BM_InferenceScaling)
+    ->ArgsProduct ({{1000, 5000, 20000, 100000}, {1, 2}})
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime ();
+BENCHMARK (BM_SupervisedStepScaling)
+    ->ArgsProduct ({{1000, 3000, 10000}, {1, 2}})
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime ()
+    ->Iterations (3);
 
 int
 main (int argc, char** argv)
