@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The project's test command: install deps, configure (Release), build, run ctest; then
 # build the sanitizer configuration (AddressSanitizer + UBSan, products by OpenBLAS) and run
-# its part of the suite there (label sanitize_ci; doc/robustness.md). SYMMATCH_SANITIZE_ALL=1 runs the whole suite
-# there instead; SYMMATCH_SANITIZE_ALL=0 leaves the sanitizer build out.
+# its part of the suite there (label sanitize_ci; doc/robustness.md). SYMMATCH_SANITIZE_ALL=1
+# runs the whole suite there instead; SYMMATCH_SANITIZE_ALL=0 leaves the sanitizer build out.
 # Build dirs: build/ and build-sanitize/ under the repo root, or $SYMMATCH_BUILD_DIR and
 # $SYMMATCH_SANITIZE_BUILD_DIR. Exits non-zero if any test fails.
 set -euo pipefail

@@ -228,11 +228,11 @@ TEST_F (TrainAppTest, TwoMpiProcessesTakeTheStepsOfOneProcess)
                         args + path ("two.model"), root_.string ());
   ASSERT_EQ (two.status, 0) << two.errors;
   EXPECT_NE (two.output.find ("2 processes"), std::string::npos) << two.output;
-  // Each row's mean loss agrees up to the order in which the processes' sums were added: all
-  // but exactly on the first row (the same pairs, the same parameters), and within 1e-3 after
-  // it, where Adam's first steps move a parameter whose gradient is only rounding (a bias before
-  // a batch norm) by a whole learning rate either way. Measured at the third row: 3e-5 with
-  // Eigen's products, 1.1e-4 with OpenBLAS's.
+  // Each row's mean loss agrees up to the order in which the processes' sums were added: to
+  // 1e-6 on the first row (the same pairs, the same parameters), to 1e-3 after it, where Adam's
+  // first steps move a parameter whose gradient is only rounding (a bias before a batch norm)
+  // by a whole learning rate either way. Measured at the third row: 3e-5 with Eigen's
+  // products, 1.1e-4 with OpenBLAS's.
   std::stringstream a (test::readFile (path ("one.csv"))), b (test::readFile (path ("two.csv")));
   std::string line_a, line_b;
   std::getline (a, line_a);
