@@ -120,6 +120,19 @@ timeEmbedding (benchmark::State& state, const EmbeddingModel& model, const Eigen
   setRates (state, model.getNetwork ().forwardFlops (std::size_t (cloud.rows ()), 1));
 }
 
+/** \brief Times the default network (seeded) on one random cloud of n points, in blocks of
+ * block points, on threads threads.
+ */
+void
+timeRandomCloud (benchmark::State& state, int n, std::size_t block, int threads)
+{
+  EmbeddingModel model;
+  model.getNetwork ().initialize (3);
+  model.getNetwork ().setInferenceChunk (block);
+  Random random (3);
+  timeEmbedding (state, model, randomCloud (n, random), threads);
+}
+
 /** \brief Inference on one cloud of range (0) points in blocks of range (1) (PointNet::embed):
  * a block of the whole cloud is one pass on one thread, smaller blocks are shared among the
  * threads and compute the per-point MLP twice.
@@ -127,11 +140,7 @@ timeEmbedding (benchmark::State& state, const EmbeddingModel& model, const Eigen
 void
 BM_Inference (benchmark::State& state)
 {
-  EmbeddingModel model;
-  model.getNetwork ().initialize (3);
-  model.getNetwork ().setInferenceChunk (std::size_t (state.range (1)));
-  Random random (3);
-  timeEmbedding (state, model, randomCloud (int (state.range (0)), random));
+  timeRandomCloud (state, int (state.range (0)), std::size_t (state.range (1)), kThreads);
 }
 
 /** \brief Inference on one cloud of range (0) points on range (1) threads, in the default
@@ -140,10 +149,7 @@ BM_Inference (benchmark::State& state)
 void
 BM_InferenceScaling (benchmark::State& state)
 {
-  EmbeddingModel model;
-  model.getNetwork ().initialize (3);
-  Random random (3);
-  timeEmbedding (state, model, randomCloud (int (state.range (0)), random), int (state.range (1)));
+  timeRandomCloud (state, int (state.range (0)), PointNet<float> ().getInferenceChunk (), int (state.range (1)));
 }
 
 /** \brief Inference on a synthetic figure of range (0) points, in the training frame's scale,
