@@ -1,7 +1,8 @@
-# The dense matrix products, the nearest-row searches and the local support's inner loop,
-# built for this CPU in a library of their own that exports raw-pointer entry points only
-# (kernels/gemm.h says why).
-add_library(pcl_symmatch_kernels SHARED kernels/gemm.cpp kernels/support_update.cpp kernels/best_products.cpp)
+# The dense matrix products, the nearest-row searches, the local support's inner loop and the
+# element-wise passes of the soft maps and of batch norm, built for this CPU in a library of
+# their own that exports raw-pointer entry points only (kernels/gemm.h says why).
+add_library(pcl_symmatch_kernels SHARED kernels/gemm.cpp kernels/support_update.cpp kernels/best_products.cpp
+  kernels/softmax_rows.cpp kernels/batch_norm_columns.cpp)
 target_include_directories(pcl_symmatch_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcl_symmatch_kernels PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
 set_target_properties(pcl_symmatch_kernels PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON

@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # The suites of the readers, the numeric core and the estimators: what scripts/test.sh runs
 # under the sanitizers (the rest, the programs' suites, would take it past half an hour).
-set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_gemm test_whole_file test_shape_io test_pcd
+set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_gemm test_softmax_rows test_batch_norm_columns
+  test_whole_file test_shape_io test_pcd
   test_ply test_obj_off test_index_map test_correspondence_colors test_model_file test_dataset test_layers
   test_losses test_soft_map test_point_net test_principal_frame test_local_support test_training_step test_trainer test_embedding_model
   test_embedding_estimation test_embedding_correspondence_estimation)
@@ -13,6 +14,7 @@ set(SYMMATCH_SANITIZE_CI_SUITES test_checksum test_command_line test_gemm test_w
 # suites' helpers) and the private headers need.
 set(SYMMATCH_TEST_SUITES
   common/test_checksum common/test_whole_file common/test_file_extension kernels/test_gemm kernels/test_best_products
+  kernels/test_softmax_rows kernels/test_batch_norm_columns
   nn/test_layers nn/test_soft_map nn/test_losses nn/test_point_net nn/test_principal_frame nn/test_local_support
   model/test_embedding_model model/test_model_file
   features/test_point_types features/test_embedding_estimation features/test_embedding_correspondence_estimation

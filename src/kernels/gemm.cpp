@@ -70,10 +70,17 @@ gemmImpl (Eigen::Index m, Eigen::Index n, Scalar alpha, const GemmOperand<Scalar
   Eigen::Map<Matrix, 0, Eigen::OuterStride<>> c (c_data, m, n, Eigen::OuterStride<> (ldc));
   if (m == 0 || n == 0)
     return;
-  if (beta == Scalar (0))
-    c.setZero ();  // so that beta = 0 ignores whatever c held, NaN included
-  else if (beta != Scalar (1))
-    c *= beta;
+  if (beta != Scalar (1)) {
+    // A large destination is cleared (or scaled) by all the product's threads, which would
+    // otherwise wait for one of them: a training batch's layer outputs are hundreds of MB.
+    const bool shared = threads > 1 && m * n >= (Eigen::Index (1) << 18) && !omp_in_parallel ();
+#pragma omp parallel for num_threads(threads) schedule(static) if (shared)
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (beta == Scalar (0))
+        c.col (j).setZero ();  // so that beta = 0 ignores whatever c held, NaN included
+      else
+        c.col (j) *= beta;
+  }
   const Eigen::Index depth = a.transposed ? a.rows : a.cols;
   // Eigen computes a product this small coefficient by coefficient, vectorised from where the
   // destination sits in memory, so that its rounding would depend on the address; a plain

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "kernels/batch_norm_columns.h"
 #include "kernels/gemm.h"
 #include <pcl/symmatch/nn/layers.h>
 
@@ -40,36 +41,26 @@ batchNormReluForward (const Eigen::Map<const VectorT<Scalar>>& bias, const Batch
                       BatchNormCache<Scalar>& cache, int threads, const BatchReducer<Scalar>& reduce)
 {
   const Eigen::Index rows = cache.normalized.rows (), channels = cache.normalized.cols ();
+  Scalar* z = cache.normalized.data ();
   cache.activation.resize (rows, channels);
-  cache.mean.resize (channels);
   cache.var.resize (channels);
-  cache.inv_std.resize (channels);
   // Sums then means, in two passes (mean, then squared deviations) so that the variance has
   // no cancellation; between the passes the sums of all processes are added.
   VectorT<Scalar> sums (channels + 1);
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (Eigen::Index c = 0; c < channels; ++c)
-    sums[c] = cache.normalized.col (c).sum ();
+  columnSums (z, rows, channels, static_cast<const Scalar*> (nullptr), sums.data (), threads);
   sums[channels] = Scalar (rows);
   if (reduce)
     reduce (sums.data (), std::size_t (channels + 1));
   cache.rows = sums[channels];
   const VectorT<Scalar> mean = sums.head (channels) / cache.rows;
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (Eigen::Index c = 0; c < channels; ++c)
-    cache.var[c] = (cache.normalized.col (c).array () - mean[c]).square ().sum ();
+  columnSums (z, rows, channels, mean.data (), cache.var.data (), threads);
   if (reduce)
     reduce (cache.var.data (), std::size_t (channels));
   cache.var /= cache.rows;
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (Eigen::Index c = 0; c < channels; ++c) {
-    auto column = cache.normalized.col (c).array ();
-    const Scalar inv_std = Scalar (1) / std::sqrt (cache.var[c] + Scalar (kBatchNormEps));
-    column = (column - mean[c]) * inv_std;
-    cache.activation.col (c).array () = (bn.scale[c] * column + bn.shift[c]).max (Scalar (0));
-    cache.mean[c] = mean[c] + bias[c];
-    cache.inv_std[c] = inv_std;
-  }
+  cache.inv_std = (cache.var.array () + Scalar (kBatchNormEps)).sqrt ().inverse ();
+  normalizeColumnsRelu (z, cache.activation.data (), rows, channels, mean.data (), cache.inv_std.data (),
+                        bn.scale.data (), bn.shift.data (), threads);
+  cache.mean = mean + bias;
 }
 
 template <typename Scalar>
@@ -78,13 +69,9 @@ batchNormReluInference (MatrixT<Scalar>& z, const Eigen::Map<const VectorT<Scala
                         const BatchNormView<Scalar>& bn, const Eigen::Map<const VectorT<Scalar>>& running_mean,
                         const Eigen::Map<const VectorT<Scalar>>& running_var, int threads)
 {
-  const Eigen::Index channels = z.cols ();
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (Eigen::Index c = 0; c < channels; ++c) {
-    const Scalar gain = bn.scale[c] / std::sqrt (running_var[c] + Scalar (kBatchNormEps));
-    const Scalar offset = bn.shift[c] + gain * (bias[c] - running_mean[c]);
-    z.col (c).array () = (gain * z.col (c).array () + offset).max (Scalar (0));
-  }
+  const VectorT<Scalar> gain = bn.scale.array () / (running_var.array () + Scalar (kBatchNormEps)).sqrt ();
+  const VectorT<Scalar> offset = bn.shift.array () + gain.array () * (bias - running_mean).array ();
+  scaleShiftReluColumns (z.data (), z.rows (), z.cols (), gain.data (), offset.data (), threads);
 }
 
 template <typename Scalar>
@@ -94,44 +81,19 @@ batchNormReluBackward (BatchNormCache<Scalar>& cache, const BatchNormView<Scalar
 {
   const Eigen::Index rows = cache.normalized.rows (), channels = cache.normalized.cols ();
   // Through the ReLU: zero where the forward pass clipped (recomputed as it was computed).
-  // Plain loops: omp simd lets the compiler vectorise the masked sums.
   VectorT<Scalar> sums (2 * channels);  // sum dy, then sum dy * xhat, per channel
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (Eigen::Index c = 0; c < channels; ++c) {
-    const Scalar* xhat = cache.normalized.col (c).data ();
-    const Scalar* d_act = cache.activation.col (c).data ();
-    const Scalar scale = bn.scale[c], shift = bn.shift[c];
-    Scalar sum_dy = 0, sum_dy_xhat = 0;
-#pragma omp simd reduction(+ : sum_dy, sum_dy_xhat)
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      const Scalar d = d_act[i];  // loaded unconditionally, so the select needs no branch
-      const Scalar dy = scale * xhat[i] + shift > Scalar (0) ? d : Scalar (0);
-      sum_dy += dy;
-      sum_dy_xhat += dy * xhat[i];
-    }
-    // This process's share of the parameter gradients; the processes add their gradients later.
-    grad.shift[c] += sum_dy;
-    grad.scale[c] += sum_dy_xhat;
-    sums[c] = sum_dy;
-    sums[channels + c] = sum_dy_xhat;
-  }
+  reluGradientSums (cache.normalized.data (), cache.activation.data (), rows, channels, bn.scale.data (),
+                    bn.shift.data (), sums.data (), sums.data () + channels, threads);
+  // This process's share of the parameter gradients; the processes add their gradients later.
+  grad.shift += sums.head (channels);
+  grad.scale += sums.tail (channels);
   if (reduce)
     reduce (sums.data (), std::size_t (2 * channels));
   const Scalar inv_rows = Scalar (1) / cache.rows;
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (Eigen::Index c = 0; c < channels; ++c) {
-    Scalar* xhat = cache.normalized.col (c).data ();
-    const Scalar* d_act = cache.activation.col (c).data ();
-    const Scalar scale = bn.scale[c], shift = bn.shift[c];
-    const Scalar factor = scale * cache.inv_std[c];
-    const Scalar mean_dy = inv_rows * sums[c], mean_dy_xhat = inv_rows * sums[channels + c];
-#pragma omp simd
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      const Scalar d = d_act[i];
-      const Scalar dy = scale * xhat[i] + shift > Scalar (0) ? d : Scalar (0);
-      xhat[i] = factor * (dy - mean_dy - xhat[i] * mean_dy_xhat);
-    }
-  }
+  const VectorT<Scalar> factor = bn.scale.cwiseProduct (cache.inv_std);
+  const VectorT<Scalar> means = inv_rows * sums;
+  batchNormInputGradient (cache.normalized.data (), cache.activation.data (), rows, channels, bn.scale.data (),
+                          bn.shift.data (), factor.data (), means.data (), means.data () + channels, threads);
 }
 
 template <typename Scalar>
