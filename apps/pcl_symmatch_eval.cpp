@@ -44,6 +44,7 @@ printUsage (const char* program)
               "  -vote                the learned method chooses each shape's turn by the vote of 1024\n"
               "                       of its points rather than 512 (a model file of version 3;\n"
               "                       doc/training.md)\n"
+              "%s"
               "  -normal_radius F     normal estimation radius for fpfh and shot, as a fraction of\n"
               "                       sqrt (surface area) (default 0.03)\n"
               "  -fpfh_radius F       FPFH radius, same unit (default 0.2)\n"
@@ -82,8 +83,8 @@ printUsage (const char* program)
               "Errors are geodesic distances on the target divided by sqrt (its area); the table gives\n"
               "them x100 and x1000 (the unit of the paper's tables).\n",
               program, program::defaultModelText (getDefaultModelPath ()).c_str (),
-              program::defaultModelText (getDefaultSymmetryModelPath ()).c_str (), program::zoomout_usage,
-              program::zoomout_partial_usage);
+              program::defaultModelText (getDefaultSymmetryModelPath ()).c_str (), program::averaging_usage,
+              program::zoomout_usage, program::zoomout_partial_usage);
 }
 
 /** \brief The items of a comma-separated list; false for an empty one. */
@@ -194,10 +195,10 @@ main (int argc, char** argv)
 {
   std::vector<std::string> files;
   const std::vector<std::string> options = {
-      "-data",          "-dataset",     "-folder",      "-task",          "-method",     "-model",
-      "-normal_radius", "-fpfh_radius", "-shot_radius", "-zoomout_basis", "-noise_seed", "-rotate",
-      "-resample",      "-density",     "-motion_seed", "-split",         "-pairs",      "-cache",
-      "-csv",           "-curve",       "-svg",         "-threads",       "-partial",    "-max_distance"};
+      "-data",        "-dataset",     "-folder",        "-task",       "-method",        "-model",    "-normal_radius",
+      "-fpfh_radius", "-shot_radius", "-zoomout_basis", "-noise_seed", "-rotate",        "-resample", "-density",
+      "-motion_seed", "-split",       "-pairs",         "-cache",      "-csv",           "-curve",    "-svg",
+      "-threads",     "-partial",     "-max_distance",  "-average",    "-average_points"};
   const int status =
       program::parseArguments (argc, argv, program::withZoomOutOptions (options),
                                {"-zoomout", "-zoomout_partial", "-aligned", "-vote", "-partial_targets", "-no_match"},
@@ -230,7 +231,8 @@ main (int argc, char** argv)
       !readPerturbation (argc, argv, evaluation))
     return 1;
   descriptor_options.threads = evaluation.threads = threads;
-  if (!program::readFrameChoice (argc, argv, descriptor_options.frame_choice))
+  if (!program::readFrameChoice (argc, argv, descriptor_options.frame_choice) ||
+      !program::readSubsetAveraging (argc, argv, descriptor_options.averaging))
     return 1;
   if (!program::readZoomOut (argc, argv, threads, evaluation.zoomout, evaluation.zoomout_options))
     return 1;

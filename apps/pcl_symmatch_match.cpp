@@ -40,10 +40,12 @@ printUsage (const char* program)
               "%s"
               "%s"
               "%s"
+              "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
               program, program::defaultModelText (getDefaultModelPath ()).c_str (), program::max_distance_usage,
-              program::frame_choice_usage, program::zoomout_usage, program::zoomout_partial_usage);
+              program::frame_choice_usage, program::averaging_usage, program::zoomout_usage,
+              program::zoomout_partial_usage);
 }
 
 }  // namespace
@@ -52,10 +54,12 @@ int
 main (int argc, char** argv)
 {
   std::vector<std::string> files;
-  const int status = program::parseArguments (
-      argc, argv, program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-max_distance", "-threads"}),
-      {"-reciprocal", "-aligned", "-vote", "-zoomout", "-zoomout_partial", "-no_match"}, 2,
-      "a source and a target shape", printUsage, files);
+  const int status =
+      program::parseArguments (argc, argv,
+                               program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-max_distance",
+                                                             "-average", "-average_points", "-threads"}),
+                               {"-reciprocal", "-aligned", "-vote", "-zoomout", "-zoomout_partial", "-no_match"}, 2,
+                               "a source and a target shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path;
@@ -65,7 +69,9 @@ main (int argc, char** argv)
   parse_argument (argc, argv, "-colored", colored_path);
   parse_argument (argc, argv, "-truth", truth_path);
   FrameChoice frame_choice;
-  if (!program::readMaxDistance (argc, argv, max_distance) || !program::readFrameChoice (argc, argv, frame_choice))
+  SubsetAveraging averaging;
+  if (!program::readMaxDistance (argc, argv, max_distance) || !program::readFrameChoice (argc, argv, frame_choice) ||
+      !program::readSubsetAveraging (argc, argv, averaging))
     return 1;
   int threads;
   bool zoomout;
@@ -94,6 +100,7 @@ main (int argc, char** argv)
   matcher.setNumberOfThreads (unsigned (threads));
   matcher.setReciprocal (find_switch (argc, argv, "-reciprocal"));
   matcher.setFrameChoice (frame_choice);
+  matcher.setSubsetAveraging (averaging);
   if (max_distance >= 0)
     matcher.setMaxDescriptorDistance (max_distance);
   matcher.setInputSource (source);

@@ -37,10 +37,11 @@ printUsage (const char* program)
               "                     its own axes\n"
               "%s"
               "%s"
+              "%s"
               "  -threads N         threads (default: all cores)\n"
               "  -h                 this help\n",
               program, program::defaultModelText (getDefaultSymmetryModelPath ()).c_str (), program::max_distance_usage,
-              program::frame_choice_usage, program::zoomout_usage);
+              program::frame_choice_usage, program::averaging_usage, program::zoomout_usage);
 }
 
 }  // namespace
@@ -51,7 +52,8 @@ main (int argc, char** argv)
   std::vector<std::string> files;
   const int status = program::parseArguments (
       argc, argv,
-      program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-axis", "-max_distance", "-threads"}),
+      program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-axis", "-max_distance", "-average",
+                                    "-average_points", "-threads"}),
       {"-aligned", "-vote", "-zoomout", "-no_match"}, 1, "one shape", printUsage, files);
   if (status >= 0)
     return status;
@@ -68,7 +70,9 @@ main (int argc, char** argv)
   }
   float max_distance = -1;
   FrameChoice frame_choice;
-  if (!program::readMaxDistance (argc, argv, max_distance) || !program::readFrameChoice (argc, argv, frame_choice))
+  SubsetAveraging averaging;
+  if (!program::readMaxDistance (argc, argv, max_distance) || !program::readFrameChoice (argc, argv, frame_choice) ||
+      !program::readSubsetAveraging (argc, argv, averaging))
     return 1;
   int threads;
   bool zoomout;
@@ -95,6 +99,7 @@ main (int argc, char** argv)
   symmetry.setAxis (int (axes.find (axis_name[0])));
   symmetry.setNumberOfThreads (unsigned (threads));
   symmetry.setFrameChoice (frame_choice);
+  symmetry.setSubsetAveraging (averaging);
   if (max_distance >= 0)
     symmetry.setMaxDescriptorDistance (max_distance);
   symmetry.setInputCloud (cloud);

@@ -91,6 +91,26 @@ const char* const frame_choice_usage =
     "  -vote              choose each shape's turn by the vote of 1024 of its points rather than\n"
     "                     512 (a model file of version 3), for a descriptor 1.6 times as slow\n";
 
+bool
+readSubsetAveraging (int argc, char** argv, SubsetAveraging& averaging)
+{
+  if (!readOption (argc, argv, "-average", 0, 1000, averaging.rounds) ||
+      !readOption (argc, argv, "-average_points", 1, averaging.points))
+    return false;
+  if (averaging.rounds == 0 && pcl::console::find_argument (argc, argv, "-average_points") >= 0) {
+    pcl::console::print_error ("-average_points sizes the parts of -average: give -average N too\n");
+    return false;
+  }
+  return true;
+}
+
+const char* const averaging_usage =
+    "  -average N         test-time averaging: each descriptor is the mean of N embeddings, each of\n"
+    "                     the point in a random part of its cloud (0, the default: one embedding\n"
+    "                     of the whole cloud; with 8, two 5000-point bodies match 7 % better in\n"
+    "                     3.7 times the time; doc/benchmarks.md)\n"
+    "  -average_points M  points per part of -average (default 1000, as the models were trained)\n";
+
 double
 physicalMemoryGb ()
 {

@@ -79,6 +79,16 @@ readFrameChoice (int argc, char** argv, FrameChoice& choice);
 /** \brief The usage lines of -aligned and -vote. */
 extern const char* const frame_choice_usage;
 
+/** \brief Reads -average N (rounds of test-time averaging, 0: none) and -average_points M into
+ * averaging (SubsetAveraging; what is not given is left as it is); false with a one-line
+ * error for a bad number, or -average_points without -average.
+ */
+bool
+readSubsetAveraging (int argc, char** argv, SubsetAveraging& averaging);
+
+/** \brief The usage lines of -average and -average_points. */
+extern const char* const averaging_usage;
+
 /** \brief Reads -max_distance F, or -no_match for default_no_match_distance, into distance
  * (left as it is when neither is given: every point matched); false with a one-line error for
  * a bad number or both at once.

@@ -93,6 +93,7 @@ describePoints (DescriptorMethod method, const pcl::PointCloud<pcl::PointXYZ>::C
     EmbeddingEstimation<pcl::PointXYZ, pcl::SymmatchSignature20> estimation;
     estimation.setModel (options.model);
     estimation.setFrameChoice (options.frame_choice);
+    estimation.setSubsetAveraging (options.averaging);
     estimation.setNumberOfThreads (unsigned (options.threads));
     estimation.setInputCloud (cloud);
     pcl::PointCloud<pcl::SymmatchSignature20> descriptors;

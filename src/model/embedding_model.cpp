@@ -5,6 +5,8 @@
 #include <pcl/console/print.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <vector>
 
@@ -29,9 +31,42 @@ EmbeddingModel::frameVote (const Eigen::Ref<const Eigen::MatrixXf>& embeddings, 
 }
 
 bool
-EmbeddingModel::embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding, int threads,
-                       InputTransform* transform, FrameChoice choice) const
+EmbeddingModel::embedInParts (const Eigen::MatrixXf& cloud, const SubsetAveraging& averaging,
+                              Eigen::MatrixXf& embedding, int threads) const
 {
+  const Eigen::Index n = cloud.rows ();
+  const Eigen::Index parts =
+      averaging.rounds > 0 ? std::max<Eigen::Index> (1, std::lround (double (n) / double (averaging.points))) : 1;
+  if (parts == 1)
+    return network_.embed (cloud, embedding, threads);
+  // Each round is one batch of its parts, each part a cloud of its own (its own max-pool).
+  std::vector<int> offsets (1, 0);
+  for (Eigen::Index p = 1; p <= parts; ++p)
+    offsets.push_back (int (p * n / parts));
+  Random random (subset_averaging_seed);
+  Eigen::MatrixXf sum = Eigen::MatrixXf::Zero (n, getEmbeddingSize ()), batch (n, 3), part_embedding;
+  for (int r = 0; r < averaging.rounds; ++r) {
+    const std::vector<int> order = random.sampleWithoutReplacement (int (n), int (n));
+    for (Eigen::Index i = 0; i < n; ++i)
+      batch.row (i) = cloud.row (order[std::size_t (i)]);
+    if (!network_.embed (batch, offsets, part_embedding, threads))
+      return false;
+    for (Eigen::Index i = 0; i < n; ++i)
+      sum.row (order[std::size_t (i)]) += part_embedding.row (i);
+  }
+  embedding = sum.rowwise ().normalized ();
+  return true;
+}
+
+bool
+EmbeddingModel::embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding, int threads,
+                       InputTransform* transform, FrameChoice choice, const SubsetAveraging& averaging) const
+{
+  if (averaging.rounds < 0 || averaging.points < 1) {
+    PCL_ERROR ("[pcl::symmatch::EmbeddingModel::embed] averaging needs rounds >= 0 and points >= 1 (got %d and %d)\n",
+               averaging.rounds, averaging.points);
+    return false;
+  }
   std::vector<InputTransform> candidates;
   if (!normalization_.candidates (points, candidates, threads))
     return false;
@@ -94,7 +129,7 @@ EmbeddingModel::embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding
       chosen = scores[1] < scores[0] ? order[1] : order[0];
     }
   }
-  if (!network_.embed (candidates[chosen].apply (points), embedding, threads))
+  if (!embedInParts (candidates[chosen].apply (points), averaging, embedding, threads))
     return false;
   if (transform)
     *transform = candidates[chosen];

@@ -319,11 +319,11 @@ TEST_F (BadInputSweep, WrongFlagValues)
   const std::string symmetry = model + "-map " + output ("m.map") + " " + shape;
   const std::vector<std::string> numbers = {"abc", "nan", "inf", "-inf", "1e999", "-1", "12abc", ""};
   for (const std::string& value : numbers) {
-    for (const std::string flag : {"-max_distance", "-threads", "-zoomout_k1"})
+    for (const std::string flag : {"-max_distance", "-threads", "-zoomout_k1", "-average", "-average_points"})
       expectRefused (MATCH_APP,
                      flag + " '" + value + "'" + (flag == std::string ("-zoomout_k1") ? " -zoomout" : "") + match,
                      flag);
-    for (const std::string flag : {"-threads", "-zoomout_k0", "-zoomout_step", "-max_distance"})
+    for (const std::string flag : {"-threads", "-zoomout_k0", "-zoomout_step", "-max_distance", "-average"})
       expectRefused (SYMMETRY_APP, flag + " '" + value + "' -zoomout" + symmetry, flag);
     for (const std::string flag : {"-points", "-seed", "-pose", "-max_angle"})
       expectRefused (FIGURE_APP, flag + " '" + value + "' " + output ("f.ply"), flag);
@@ -335,8 +335,8 @@ TEST_F (BadInputSweep, WrongFlagValues)
   test::icosphere (1, sphere, triangles);
   const std::string folder = " -folder " + test::writeRemeshed (root_ / "data", sphere, triangles).string () + " ";
   for (const std::string& value : numbers) {
-    for (const std::string flag :
-         {"-pairs", "-threads", "-normal_radius", "-fpfh_radius", "-shot_radius", "-noise_seed", "-max_distance"})
+    for (const std::string flag : {"-pairs", "-threads", "-normal_radius", "-fpfh_radius", "-shot_radius",
+                                   "-noise_seed", "-max_distance", "-average"})
       expectRefused (EVAL_APP,
                      flag + " '" + value + "'" + folder + "-method trivial,fpfh,shot -csv " + output ("e.csv"), flag);
     for (const std::string flag :
@@ -346,6 +346,9 @@ TEST_F (BadInputSweep, WrongFlagValues)
           "-seed",   "-threads",    "-memory_limit"})
       expectRefused (TRAIN_APP, flag + " '" + value + "'" + folder + output ("t.model"), flag);
   }
+  // The parts' size alone, without the rounds it is for.
+  expectRefused (MATCH_APP, "-average_points 500" + match, "-average");
+  expectRefused (SYMMETRY_APP, "-average_points 500" + symmetry, "-average");
   // Words where a word is wanted, but not one of the right ones.
   expectRefused (SYMMETRY_APP, "-axis w" + symmetry, "-axis");
   expectRefused (EVAL_APP, "-task pose" + folder, "-task");

@@ -138,6 +138,45 @@ TEST (EmbeddingEstimation, EqualsTheModelsEmbedding)
     expectRow (output[i], expected, i);
 }
 
+TEST (EmbeddingEstimation, AveragesAsTheModelDoes)
+{
+  // The estimator hands its averaging to the model; so does the matcher, to both clouds.
+  const auto model = smallModel ();
+  const auto cloud = figureCloud (500, 2), other = figureCloud (500, 3);
+  const SubsetAveraging averaging{3, 150};
+  Estimation estimation (kThreads);
+  ASSERT_TRUE (estimation.setModel (model));
+  estimation.setSubsetAveraging (averaging);
+  EXPECT_EQ (estimation.getSubsetAveraging ().rounds, 3);
+  estimation.setInputCloud (cloud);
+  Descriptors output;
+  estimation.compute (output);
+  ASSERT_EQ (output.size (), 500u);
+  Eigen::MatrixXf expected, plain, expected_other;
+  ASSERT_TRUE (model->embed (toMatrix (*cloud), expected, kThreads, nullptr, FrameChoice::CHOOSE, averaging));
+  ASSERT_TRUE (model->embed (toMatrix (*other), expected_other, kThreads, nullptr, FrameChoice::CHOOSE, averaging));
+  plain = embed (*model, *cloud);
+  EXPECT_GT ((expected - plain).cwiseAbs ().maxCoeff (), 1e-3f);
+  for (int i = 0; i < 500; ++i)
+    expectRow (output[i], expected, i);
+  EmbeddingCorrespondenceEstimation<pcl::PointXYZ> matcher;
+  ASSERT_TRUE (matcher.setModel (model));
+  matcher.setNumberOfThreads (kThreads);
+  matcher.setSubsetAveraging (averaging);
+  matcher.setInputSource (cloud);
+  matcher.setInputTarget (other);
+  pcl::Correspondences correspondences;
+  ASSERT_TRUE (matcher.compute (correspondences));
+  for (int i = 0; i < 500; ++i) {
+    expectRow (matcher.getSourceDescriptors ()[i], expected, i);
+    expectRow (matcher.getTargetDescriptors ()[i], expected_other, i);
+  }
+  // Bad averaging: the estimator's empty output, as for any cloud the model cannot embed.
+  estimation.setSubsetAveraging (SubsetAveraging{-2, 150});
+  estimation.compute (output);
+  EXPECT_TRUE (output.empty ());
+}
+
 TEST (EmbeddingEstimation, EveryInstantiationComputes)
 {
   // Other input types give the same descriptors from their x, y, z; other k need their model.

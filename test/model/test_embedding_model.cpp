@@ -81,6 +81,73 @@ TEST (EmbeddingModel, DescriptorsIgnorePositionAndUnit)
   EXPECT_EQ (model.getEmbeddingSize (), 8);
 }
 
+TEST (EmbeddingModel, SubsetAveragingEmbedsRandomPartsAlwaysAlike)
+{
+  const EmbeddingModel model = smallModel ();
+  const SyntheticFigure figure (FigureProportions (), 600, 3);
+  const Eigen::MatrixXf points = figure.computePoints (FigurePose::randomPose (5));
+  Eigen::MatrixXf plain, none, averaged, again, one_part, shifted;
+  ASSERT_TRUE (model.embed (points, plain, 2));
+  // No rounds: the whole cloud once, bit for bit.
+  ASSERT_TRUE (model.embed (points, none, 2, nullptr, FrameChoice::CHOOSE, SubsetAveraging{0, 100}));
+  EXPECT_EQ (none, plain);
+  // Four rounds of six parts of 100 points: unit rows, the same on every call and for the
+  // cloud moved and scaled, and not the whole cloud's embedding (each part is pooled alone).
+  const SubsetAveraging averaging{4, 100};
+  ASSERT_TRUE (model.embed (points, averaged, 2, nullptr, FrameChoice::CHOOSE, averaging));
+  ASSERT_TRUE (model.embed (points, again, 1, nullptr, FrameChoice::CHOOSE, averaging));
+  ASSERT_TRUE (model.embed ((points * 30.0f).rowwise () + Eigen::RowVector3f (5, 6, 7), shifted, 2, nullptr,
+                            FrameChoice::CHOOSE, averaging));
+  ASSERT_EQ (averaged.rows (), 600);
+  ASSERT_EQ (averaged.cols (), 8);
+  EXPECT_LT ((averaged.rowwise ().norm ().array () - 1.0f).abs ().maxCoeff (), 1e-5f);
+  EXPECT_LT ((averaged - again).cwiseAbs ().maxCoeff (), 1e-5f);
+  EXPECT_LT ((averaged - shifted).cwiseAbs ().maxCoeff (), 1e-4f);
+  EXPECT_GT ((averaged - plain).cwiseAbs ().maxCoeff (), 1e-3f);
+  // Fewer points than one and a half parts: one part, the whole cloud, once.
+  ASSERT_TRUE (model.embed (points, one_part, 2, nullptr, FrameChoice::CHOOSE, SubsetAveraging{4, 500}));
+  EXPECT_EQ (one_part, plain);
+}
+
+TEST (EmbeddingModel, SubsetAveragingIsTheMeanOfEachPartsEmbedding)
+{
+  // The averaging redone by hand: rounds of random permutations (Random of the averaging's
+  // seed) cut into equal parts, each part embedded as a cloud of its own, the sums normalised.
+  const EmbeddingModel model = smallModel ();
+  const SyntheticFigure figure (FigureProportions (), 500, 3);
+  const Eigen::MatrixXf points = figure.computePoints (FigurePose::randomPose (6));
+  const SubsetAveraging averaging{3, 160};  // 500 / 160 rounds to 3 parts
+  Eigen::MatrixXf averaged;
+  ASSERT_TRUE (model.embed (points, averaged, 2, nullptr, FrameChoice::CHOOSE, averaging));
+  std::vector<InputTransform> candidates;
+  ASSERT_TRUE (model.getNormalization ().candidates (points, candidates));
+  const Eigen::MatrixXf cloud = candidates.front ().apply (points);
+  Random random (subset_averaging_seed);
+  Eigen::MatrixXf sum = Eigen::MatrixXf::Zero (500, 8);
+  for (int r = 0; r < 3; ++r) {
+    const std::vector<int> order = random.sampleWithoutReplacement (500, 500);
+    for (int p = 0; p < 3; ++p) {
+      const int begin = p * 500 / 3, end = (p + 1) * 500 / 3;
+      Eigen::MatrixXf part (end - begin, 3), part_embedding;
+      for (int i = begin; i < end; ++i)
+        part.row (i - begin) = cloud.row (order[std::size_t (i)]);
+      ASSERT_TRUE (model.getNetwork ().embed (part, part_embedding, 1));
+      for (int i = begin; i < end; ++i)
+        sum.row (order[std::size_t (i)]) += part_embedding.row (i - begin);
+    }
+  }
+  EXPECT_LT ((averaged - sum.rowwise ().normalized ()).cwiseAbs ().maxCoeff (), 1e-5f);
+}
+
+TEST (EmbeddingModel, SubsetAveragingRefusesNegativeRoundsAndEmptyParts)
+{
+  const EmbeddingModel model = smallModel ();
+  const Eigen::MatrixXf points = SyntheticFigure (FigureProportions (), 300, 3).computePoints (FigurePose ());
+  Eigen::MatrixXf embedding;
+  EXPECT_FALSE (model.embed (points, embedding, 1, nullptr, FrameChoice::CHOOSE, SubsetAveraging{-1, 100}));
+  EXPECT_FALSE (model.embed (points, embedding, 1, nullptr, FrameChoice::CHOOSE, SubsetAveraging{2, 0}));
+}
+
 TEST (EmbeddingModel, RejectsBadClouds)
 {
   const EmbeddingModel model = smallModel ();

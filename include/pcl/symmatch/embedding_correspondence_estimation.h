@@ -129,6 +129,15 @@ public:
     frame_choice_ = choice;
   }
 
+  /** \brief Test-time averaging of both clouds' embeddings
+   * (EmbeddingEstimation::setSubsetAveraging).
+   */
+  void
+  setSubsetAveraging (const SubsetAveraging& averaging)
+  {
+    averaging_ = averaging;
+  }
+
   /** \brief Embeds both clouds and matches them. Returns false (PCL_ERROR) without a model,
    * without both clouds, or when a cloud has no finite point.
    */
@@ -169,6 +178,7 @@ private:
   float max_distance_ = std::numeric_limits<float>::max ();
   unsigned int threads_ = 0;
   FrameChoice frame_choice_ = FrameChoice::CHOOSE;
+  SubsetAveraging averaging_;
   // Shared with the search of the last compute, so handing them over needs no copy.
   typename Descriptors::Ptr source_descriptors_ = std::make_shared<Descriptors> (),
                             target_descriptors_ = std::make_shared<Descriptors> ();

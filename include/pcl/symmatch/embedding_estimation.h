@@ -111,6 +111,21 @@ public:
     return frame_choice_;
   }
 
+  /** \brief Test-time averaging over random parts of the cloud (SubsetAveraging; default
+   * none). compute () reports negative rounds or fewer than one point per part with
+   * PCL_ERROR and an empty output.
+   */
+  void
+  setSubsetAveraging (const SubsetAveraging& averaging)
+  {
+    averaging_ = averaging;
+  }
+  const SubsetAveraging&
+  getSubsetAveraging () const
+  {
+    return averaging_;
+  }
+
 protected:
   using Feature<PointInT, PointOutT>::feature_name_;
   using Feature<PointInT, PointOutT>::getClassName;
@@ -135,6 +150,7 @@ private:
   EmbeddingModel::ConstPtr model_;
   unsigned int threads_ = 1;
   FrameChoice frame_choice_ = FrameChoice::CHOOSE;
+  SubsetAveraging averaging_;
 };
 
 }  // namespace symmatch

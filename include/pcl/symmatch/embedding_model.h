@@ -5,6 +5,7 @@
 
 #include <pcl/memory.h>
 
+#include <cstdint>
 #include <memory>
 #include <utility>
 
@@ -49,6 +50,28 @@ enum class FrameChoice
    * left/right, facing +z), when the principal axes are not to be trusted (a flat or
    * partial cloud) or the choice's cost is not to be paid */
   INPUT_AXES
+};
+
+/** \brief The seed of SubsetAveraging's random parts. */
+constexpr std::uint64_t subset_averaging_seed = 0x5eed;
+
+/** \brief Test-time averaging over random parts of a cloud (EmbeddingModel::embed). With
+ * rounds > 0, each round splits the cloud at random into parts of about points points, embeds
+ * every part as a cloud of its own, and each point's descriptor is the normalised mean of its
+ * rounds' embeddings. The installed models were trained on clouds of 1000 points; on FAUST-R's
+ * training pairs 8 rounds took the mean error of the default model from 21.4 to 19.5, while
+ * unevenly sampled clouds of a few thousand points and other people's bodies got worse
+ * (doc/benchmarks.md, "Test-time averaging"). The parts are drawn by a
+ * fixed seed, so a cloud always gets the same descriptors; a cloud of fewer than 1.5 x points
+ * points is one part, and is embedded once.
+ * \ingroup symmatch
+ */
+struct SubsetAveraging
+{
+  /** \brief Rounds (0: none, the whole cloud embedded once). */
+  int rounds = 0;
+  /** \brief Points per part. */
+  int points = 1000;
 };
 
 /** \brief A trained embedding: the network in single precision, the input normalisation it
@@ -158,13 +181,21 @@ public:
    * keeps its own axes instead (the other normalisations always do). Writes the transform
    * used to transform when given. Returns false (PCL_ERROR) on an empty, degenerate or
    * non-finite cloud, or a PRINCIPAL_FRAME model without a reference (for VOTE, without a
-   * turned reference).
+   * turned reference). With averaging (SubsetAveraging), the frame is chosen as without it,
+   * and the cloud in that frame is embedded in parts; false (PCL_ERROR) for negative rounds
+   * or fewer than one point per part.
    */
   bool
   embed (const Eigen::MatrixXf& points, Eigen::MatrixXf& embedding, int threads = 1,
-         InputTransform* transform = nullptr, FrameChoice choice = FrameChoice::CHOOSE) const;
+         InputTransform* transform = nullptr, FrameChoice choice = FrameChoice::CHOOSE,
+         const SubsetAveraging& averaging = SubsetAveraging ()) const;
 
 private:
+  /** \brief The network's embedding of a normalised cloud, averaged over random parts. */
+  bool
+  embedInParts (const Eigen::MatrixXf& cloud, const SubsetAveraging& averaging, Eigen::MatrixXf& embedding,
+                int threads) const;
+
   PointNet<float> network_;
   InputNormalization normalization_;
   Eigen::MatrixXf reference_, turned_reference_;

@@ -82,6 +82,15 @@ public:
     matcher_.setFrameChoice (choice);
   }
 
+  /** \brief Test-time averaging of the cloud's and its mirror image's embeddings
+   * (EmbeddingEstimation::setSubsetAveraging).
+   */
+  void
+  setSubsetAveraging (const SubsetAveraging& averaging)
+  {
+    matcher_.setSubsetAveraging (averaging);
+  }
+
   /** \brief The symmetry plane of the last compute's map (fitSymmetryPlane): (n, d), n a unit
    * normal, n.p + d = 0 on the plane; zero when the map joins no two distinct points.
    */

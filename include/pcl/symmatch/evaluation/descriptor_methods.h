@@ -39,6 +39,8 @@ struct DescriptorOptions
    * own axes, for data that stands as the model's training shapes did).
    */
   FrameChoice frame_choice = FrameChoice::CHOOSE;
+  /** \brief Test-time averaging of the learned descriptors (SubsetAveraging). */
+  SubsetAveraging averaging;
   /** \brief Radius of the normals of FPFH and SHOT, times the unit. */
   double normal_radius = 0.03;
   /** \brief FPFH radius, times the unit. */

@@ -56,6 +56,7 @@ EmbeddingCorrespondenceEstimation<PointT, DescriptorT>::compute (pcl::Correspond
   estimation.setModel (model_);
   estimation.setNumberOfThreads (threads_);
   estimation.setFrameChoice (frame_choice_);
+  estimation.setSubsetAveraging (averaging_);
   for (auto [cloud, descriptors] :
        {std::make_pair (source_, source_descriptors_), std::make_pair (target_, target_descriptors_)}) {
     estimation.setInputCloud (cloud);

@@ -155,7 +155,7 @@ EmbeddingEstimation<PointInT, PointOutT>::computeFeature (PointCloudOut& output)
   for (std::size_t r = 0; r < embedded.size (); ++r)
     points.row (r) << embedded[r]->x, embedded[r]->y, embedded[r]->z;
   Eigen::MatrixXf embedding;
-  if (!model_->embed (points, embedding, static_cast<int> (threads_), nullptr, frame_choice_)) {
+  if (!model_->embed (points, embedding, static_cast<int> (threads_), nullptr, frame_choice_, averaging_)) {
     PCL_ERROR ("[pcl::symmatch::%s::compute] The model cannot embed the cloud.\n", getClassName ().c_str ());
     fail ();
     return;
