@@ -48,8 +48,17 @@ scaleShiftRelu (Scalar* z, Eigen::Index rows, Eigen::Index channels, const Scala
     forChunks (z + c * rows, rows, Scalar (0), [&] (auto& x) { x = (gain[c] * x + offset[c]).max (Scalar (0)); });
 }
 
-// The ReLU's mask as a loop over the lanes, which the compiler turns into a vector compare and
-// blend (Eigen 3.4 does not vectorise select).
+/** \brief d where the ReLU let scale xhat + shift through, 0 where it clipped. Called lane by
+ * lane in loops the compiler turns into a vector compare and blend (Eigen 3.4 does not
+ * vectorise select).
+ */
+template <typename Scalar>
+inline Scalar
+throughRelu (Scalar scale, Scalar shift, Scalar xhat, Scalar d)
+{
+  return scale * xhat + shift > Scalar (0) ? d : Scalar (0);  // d loaded anyway: no branch
+}
+
 template <typename Scalar>
 void
 gradientSums (const Scalar* xhat, const Scalar* d_act, Eigen::Index rows, Eigen::Index channels, const Scalar* scale,
@@ -62,7 +71,7 @@ gradientSums (const Scalar* xhat, const Scalar* d_act, Eigen::Index rows, Eigen:
     // Padded with d = 0, the tail adds nothing.
     forChunks (xhat + c * rows, d_act + c * rows, rows, Scalar (0), Scalar (0), [&] (auto& x, auto& d) {
       for (int j = 0; j < chunks::kLanes<Scalar>; ++j) {
-        const Scalar dy = a * x[j] + b > Scalar (0) ? d[j] : Scalar (0);
+        const Scalar dy = throughRelu (a, b, x[j], d[j]);
         s_dy[j] += dy;
         s_dy_x[j] += dy * x[j];
       }
@@ -83,8 +92,7 @@ inputGradient (Scalar* xhat, const Scalar* d_act, Eigen::Index rows, Eigen::Inde
     const Scalar a = scale[c], b = shift[c], f = factor[c], m = mean_dy[c], mx = mean_dy_xhat[c];
     forChunks (xhat + c * rows, d_act + c * rows, rows, Scalar (0), Scalar (0), [&] (auto& x, auto& d) {
       for (int j = 0; j < chunks::kLanes<Scalar>; ++j) {
-        const Scalar dy = a * x[j] + b > Scalar (0) ? d[j] : Scalar (0);
-        x[j] = f * (dy - m - x[j] * mx);
+        x[j] = f * (throughRelu (a, b, x[j], d[j]) - m - x[j] * mx);
       }
     });
   }
