@@ -39,8 +39,11 @@ printUsage (const char* program)
               "Trains the embedding network on the training shapes of a benchmark and writes the model\n"
               "with the lowest validation error.\n"
               "  -data DIR             folder holding faust_r/, faust_a/, scape_a/ (default: $SYMMATCH_DATA)\n"
-              "  -dataset NAME         faust_r (default), faust_a or scape_a\n"
-              "  -folder DIR           instead of -data/-dataset: your own data (doc/evaluation.md)\n"
+              "  -dataset NAMES        faust_r (default), faust_a or scape_a, or several, comma-separated\n"
+              "                        (faust_r,scape_a): pairs are drawn within a dataset, and the\n"
+              "                        validation error is the mean of the datasets'\n"
+              "  -folder DIRS          instead of -data/-dataset: your own data (doc/evaluation.md),\n"
+              "                        one folder or several, comma-separated\n"
               "  -objective O          sup (default), unsup, nn or nn_nnsym\n"
               "  -nn_loss L            how a soft map is held to the ground truth where the objective has\n"
               "                        an L_NN term: position (default, the paper's L_NN: the row's\n"
@@ -87,8 +90,9 @@ printUsage (const char* program)
               "                        must score -turn_margin worse than in its own, so that the model\n"
               "                        learns to choose turns (doc/training.md, \"Frames\")\n"
               "  -turn_margin F        the margin of the turn loss (default 0.2)\n"
-              "  -validation_shapes N  the last N training shapes are held out for validation (default 8)\n"
-              "  -validation_pairs N   validation pairs (default 20)\n"
+              "  -validation_shapes N  the last N training shapes of each dataset are held out for\n"
+              "                        validation (default 8)\n"
+              "  -validation_pairs N   validation pairs of each dataset (default 20)\n"
               "  -validation_rows N    ground-truth rows measured per pair (default 1000)\n"
               "  -validate_every N     iterations between validations (default 250)\n"
               "  -checkpoint FILE      checkpoint (default: <output>.checkpoint)\n"
@@ -297,39 +301,49 @@ readSettings (int argc, char** argv, Settings& settings)
   return -1;
 }
 
-/** \brief The training shapes, and the last validation_shapes of the split held out; the
- * timer starts once the dataset is found. Without symmetry, no symmetry file is read.
+/** \brief The training shapes of every dataset given, and the last validation_shapes of each
+ * one's split held out (held_out[d] those of datasets[d]); the timer starts once the datasets
+ * are found. Without symmetry, no symmetry file is read.
  */
 bool
 loadShapes (int argc, char** argv, int validation_shapes, bool symmetry, pcl::console::TicToc& timer,
-            DatasetDescription& dataset, std::vector<TrainingShape>& training, std::vector<DatasetShape>& held_out)
+            std::vector<DatasetDescription>& datasets, std::vector<TrainingShape>& training,
+            std::vector<std::vector<DatasetShape>>& held_out)
 {
-  std::string dataset_name, error;
-  if (!program::readDataset (argc, argv, {}, dataset_name, dataset))
+  std::vector<std::string> names;
+  std::string error;
+  if (!program::readDatasets (argc, argv, {}, names, datasets))
     return false;
-  dataset.has_symmetry = dataset.has_symmetry && symmetry;
-  if (dataset.train.size () < std::size_t (validation_shapes) + 2) {
-    print_error ("%s has %zu training shapes: too few to hold out %d for validation\n", dataset.name.c_str (),
-                 dataset.train.size (), validation_shapes);
-    return false;
+  for (DatasetDescription& dataset : datasets) {
+    dataset.has_symmetry = dataset.has_symmetry && symmetry;
+    if (dataset.train.size () < std::size_t (validation_shapes) + 2) {
+      print_error ("%s has %zu training shapes: too few to hold out %d for validation\n", dataset.name.c_str (),
+                   dataset.train.size (), validation_shapes);
+      return false;
+    }
   }
   timer.tic ();
-  for (std::size_t i = 0; i < dataset.train.size (); ++i) {
-    DatasetShape shape;
-    if (!loadDatasetShape (dataset, dataset.train[i], shape, error)) {
-      print_error ("%s\n", error.c_str ());
-      return false;
+  held_out.assign (datasets.size (), {});
+  for (std::size_t d = 0; d < datasets.size (); ++d) {
+    const DatasetDescription& dataset = datasets[d];
+    for (std::size_t i = 0; i < dataset.train.size (); ++i) {
+      DatasetShape shape;
+      if (!loadDatasetShape (dataset, dataset.train[i], shape, error)) {
+        print_error ("%s\n", error.c_str ());
+        return false;
+      }
+      if (i + std::size_t (validation_shapes) >= dataset.train.size ()) {
+        held_out[d].push_back (std::move (shape));
+        continue;
+      }
+      TrainingShape prepared;
+      if (!makeTrainingShape (shape, prepared, error)) {
+        print_error ("%s: %s\n", shape.name.c_str (), error.c_str ());
+        return false;
+      }
+      prepared.dataset = int (d);
+      training.push_back (std::move (prepared));
     }
-    if (i + std::size_t (validation_shapes) >= dataset.train.size ()) {
-      held_out.push_back (std::move (shape));
-      continue;
-    }
-    TrainingShape prepared;
-    if (!makeTrainingShape (shape, prepared, error)) {
-      print_error ("%s: %s\n", shape.name.c_str (), error.c_str ());
-      return false;
-    }
-    training.push_back (std::move (prepared));
   }
   return true;
 }
@@ -371,12 +385,13 @@ main (int argc, char** argv)
     return status;
   const TrainerOptions& options = settings.trainer;
   pcl::console::TicToc timer;
-  DatasetDescription dataset;
+  std::vector<DatasetDescription> datasets;
   std::vector<TrainingShape> training;
-  std::vector<DatasetShape> held_out;
+  std::vector<std::vector<DatasetShape>> held_out;
   if (!loadShapes (argc, argv, settings.validation_shapes, options.augmentation.mirror_truth == MirrorTruth::SYMMETRY,
-                   timer, dataset, training, held_out))
+                   timer, datasets, training, held_out))
     return 1;
+  const std::size_t training_count = training.size ();
   std::string error;
   Trainer trainer (options, settings.config, trainingNormalization (settings.frame));
   if ((settings.initial && !trainer.setInitialModel (*settings.initial, error)) ||
@@ -392,7 +407,7 @@ main (int argc, char** argv)
       return 1;
     }
     print_info ("wrote %s: the initial model with its reference made from %zu training shapes\n",
-                settings.run.output.c_str (), dataset.train.size () - std::size_t (settings.validation_shapes));
+                settings.run.output.c_str (), training_count);
     return 0;
   }
   // Nothing of a step is allocated yet: refuse one that would not fit.
@@ -404,19 +419,32 @@ main (int argc, char** argv)
                  settings.memory_limit);
     return 1;
   }
-  Validation validation;
-  if (!validation.setShapes (std::move (held_out), std::size_t (settings.validation_pairs),
-                             std::size_t (settings.validation_rows), options.seed + 3, error)) {
-    print_error ("%s\n", error.c_str ());
-    return 1;
+  // Each dataset is validated on its own held-out shapes; the run keeps the model of the
+  // lowest mean over the datasets.
+  std::vector<Validation> validations (datasets.size ());
+  for (std::size_t d = 0; d < datasets.size (); ++d) {
+    if (!validations[d].setShapes (std::move (held_out[d]), std::size_t (settings.validation_pairs),
+                                   std::size_t (settings.validation_rows), options.seed + 3, error)) {
+      print_error ("%s: %s\n", datasets[d].name.c_str (), error.c_str ());
+      return 1;
+    }
+    print_info ("%s: %zu training shapes, %zu validation pairs of %zu rows\n", datasets[d].name.c_str (),
+                datasets[d].train.size () - std::size_t (settings.validation_shapes), validations[d].getPairCount (),
+                validations[d].getRowCount ());
   }
-  print_info ("%s: %zu training shapes, %zu validation pairs of %zu rows; %.1f s\n", dataset.name.c_str (),
-              dataset.train.size () - std::size_t (settings.validation_shapes), validation.getPairCount (),
-              validation.getRowCount (), timer.toc () / 1000.0);
+  print_info ("data ready in %.1f s\n", timer.toc () / 1000.0);
 
   TrainingRun run (trainer, settings.run);
   run.setValidator ([&] (const EmbeddingModel& model, double& value, std::string& reason) {
-    return validation.evaluate (model, trainer.getOptions ().threads, value, reason);
+    double sum = 0.0;
+    for (const Validation& validation : validations) {
+      double one = 0.0;
+      if (!validation.evaluate (model, trainer.getOptions ().threads, one, reason))
+        return false;
+      sum += one;
+    }
+    value = sum / double (validations.size ());
+    return true;
   });
   run.setProcess (processes.getRank (), [&] (int flags) { return processes.agree (flags); });
   run.setStopRequest ([] { return stop_signal != 0; });

@@ -33,10 +33,15 @@ loadDescriptorModel (const std::string& path);
 
 /** \brief Reads where the data is: -folder DIR (your own data, doc/evaluation.md), or
  * -dataset NAME (default faust_r) under -data DIR (default: the environment variable
- * SYMMATCH_DATA). A name in aliases is read as the dataset it maps to (faust_n: faust_r,
- * which the caller then makes noisy); name gets the name as given. False with a one-line
- * error.
+ * SYMMATCH_DATA); each may be a comma-separated list (a training run on several datasets).
+ * A name in aliases is read as the dataset it maps to (faust_n: faust_r, which the caller
+ * then makes noisy); names get the names as given. False with a one-line error.
  */
+bool
+readDatasets (int argc, char** argv, const std::vector<std::pair<std::string, std::string>>& aliases,
+              std::vector<std::string>& names, std::vector<DatasetDescription>& datasets);
+
+/** \brief readDatasets for a program that takes one dataset; more is a one-line error. */
 bool
 readDataset (int argc, char** argv, const std::vector<std::pair<std::string, std::string>>& aliases, std::string& name,
              DatasetDescription& dataset);

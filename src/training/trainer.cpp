@@ -40,6 +40,9 @@ shapesKey (const std::vector<TrainingShape>& shapes)
   std::uint32_t key = 0;
   for (const TrainingShape& shape : shapes) {
     key = crc32 (shape.name.data (), shape.name.size (), key);
+    // Only a second dataset's shapes add it, so that a one-dataset run keeps its key.
+    if (shape.dataset != 0)
+      key = crc32 (reinterpret_cast<const char*> (&shape.dataset), sizeof shape.dataset, key);
     for (const pcl::PointXYZ& p : shape.vertices)
       key = crc32 (reinterpret_cast<const char*> (p.data), 3 * sizeof (float), key);
   }
@@ -159,6 +162,13 @@ Trainer::setShapes (std::vector<TrainingShape> shapes, std::string& error)
     error = "training needs at least 2 shapes, got " + std::to_string (shapes.size ());
     return false;
   }
+  std::vector<std::vector<std::size_t>> members = datasetMembers (shapes);
+  for (const std::vector<std::size_t>& dataset : members)
+    if (dataset.size () < 2) {
+      error = "pairs are drawn within a dataset, and the dataset of shape " + shapes[dataset[0]].name +
+              " has no other shape";
+      return false;
+    }
   orientTrainingShapes (shapes);
   // The mirror reflects x of the model's input: the principal frame is turned as the shape's
   // orientation says, the centroid frame keeps the data's own axes.
@@ -189,6 +199,11 @@ Trainer::setShapes (std::vector<TrainingShape> shapes, std::string& error)
     return false;
   }
   shapes_ = std::move (shapes);
+  dataset_members_ = std::move (members);
+  member_position_.assign (shapes_.size (), {0, 0});
+  for (std::size_t d = 0; d < dataset_members_.size (); ++d)
+    for (std::size_t k = 0; k < dataset_members_[d].size (); ++k)
+      member_position_[dataset_members_[d][k]] = {d, k};
   reference_current_ = false;
   return true;
 }
@@ -275,8 +290,11 @@ Trainer::step (LossValues& values, std::string& error)
   std::vector<TrainingPair<float>> batch (std::size_t (options_.pairs));
   for (TrainingPair<float>& pair : batch) {
     const std::size_t x = random_->uniformIndex (shapes_.size ());
-    std::size_t y = random_->uniformIndex (shapes_.size () - 1);
-    y += y >= x;
+    const auto [dataset, position] = member_position_[x];
+    const std::vector<std::size_t>& members = dataset_members_[dataset];
+    std::size_t other = random_->uniformIndex (members.size () - 1);
+    other += other >= position;
+    const std::size_t y = members[other];
     if (!makeTrainingPair (shapes_[x], shapes_[y], options_.points, options_.augmentation, model_.getNormalization (),
                            needsSymmetry (), *random_, pair, error)) {
       error = shapes_[x].name + " -> " + shapes_[y].name + ": " + error;

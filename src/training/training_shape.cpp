@@ -156,19 +156,37 @@ mirrorNearestSymmetry (const TrainingShape& shape, const Eigen::Matrix3d& rotati
   return symmetric;
 }
 
-void
-voteMirrorSymmetry (std::vector<TrainingShape>& shapes, bool oriented)
+std::vector<std::vector<std::size_t>>
+datasetMembers (const std::vector<TrainingShape>& shapes)
 {
-  if (shapes.empty ())
-    return;
-  const TrainingShape& reference = shapes[0];
+  std::vector<std::vector<std::size_t>> members;
+  std::vector<int> datasets;
+  for (std::size_t s = 0; s < shapes.size (); ++s) {
+    const std::size_t d =
+        std::size_t (std::find (datasets.begin (), datasets.end (), shapes[s].dataset) - datasets.begin ());
+    if (d == datasets.size ()) {
+      datasets.push_back (shapes[s].dataset);
+      members.emplace_back ();
+    }
+    members[d].push_back (s);
+  }
+  return members;
+}
+
+namespace {
+
+/** \brief voteMirrorSymmetry on the shapes of one dataset, at positions members. */
+void
+voteDatasetMirrorSymmetry (std::vector<TrainingShape>& all, const std::vector<std::size_t>& members, bool oriented)
+{
+  const TrainingShape& reference = all[members[0]];
   const std::size_t rows = reference.row_vertex.size ();
   // votes[r]: the rows the shapes' own symmetries give row r.
   std::vector<std::vector<int>> votes (rows);
-  std::vector<std::vector<int>> own (shapes.size ());
+  std::vector<std::vector<int>> own (members.size ());
   std::size_t voters = 0;
-  for (std::size_t s = 0; s < shapes.size (); ++s) {
-    const TrainingShape& shape = shapes[s];
+  for (std::size_t s = 0; s < members.size (); ++s) {
+    const TrainingShape& shape = all[members[s]];
     own[s] = mirrorNearestSymmetry (shape, oriented ? shape.orientation : Eigen::Matrix3d::Identity ());
     if (shape.row_vertex.size () != rows)
       continue;
@@ -214,8 +232,8 @@ voteMirrorSymmetry (std::vector<TrainingShape>& shapes, bool oriented)
     if (partner >= 0 && symmetric_row[std::size_t (partner)] < 0)
       symmetric_row[std::size_t (partner)] = int (r);
   }
-  for (std::size_t s = 0; s < shapes.size (); ++s) {
-    TrainingShape& shape = shapes[s];
+  for (std::size_t s = 0; s < members.size (); ++s) {
+    TrainingShape& shape = all[members[s]];
     if (shape.row_vertex.size () != rows) {
       shape.symmetric_vertex = std::move (own[s]);
       continue;
@@ -229,28 +247,45 @@ voteMirrorSymmetry (std::vector<TrainingShape>& shapes, bool oriented)
   }
 }
 
+/** \brief orientTrainingShapes on the shapes of one dataset, at positions members. */
 void
-orientTrainingShapes (std::vector<TrainingShape>& shapes)
+orientDataset (std::vector<TrainingShape>& shapes, const std::vector<std::size_t>& members)
 {
-  if (shapes.empty ())
-    return;
   const auto centredRows = [] (const TrainingShape& shape) {
     Eigen::MatrixXd rows (Eigen::Index (shape.row_vertex.size ()), 3);
     for (std::size_t r = 0; r < shape.row_vertex.size (); ++r)
       rows.row (Eigen::Index (r)) = shape.vertices[std::size_t (shape.row_vertex[r])].getVector3fMap ().cast<double> ();
     return Eigen::MatrixXd (rows.rowwise () - rows.colwise ().mean ());
   };
-  const Eigen::MatrixXd target = centredRows (shapes[0]);
-  shapes[0].orientation.setIdentity ();
-  for (std::size_t s = 1; s < shapes.size (); ++s) {
-    if (shapes[s].row_vertex.size () != shapes[0].row_vertex.size ())
+  TrainingShape& first = shapes[members[0]];
+  const Eigen::MatrixXd target = centredRows (first);
+  first.orientation.setIdentity ();
+  for (std::size_t s = 1; s < members.size (); ++s) {
+    TrainingShape& shape = shapes[members[s]];
+    if (shape.row_vertex.size () != first.row_vertex.size ())
       continue;
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd (centredRows (shapes[s]).transpose () * target,
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd (centredRows (shape).transpose () * target,
                                                  Eigen::ComputeFullU | Eigen::ComputeFullV);
     // A reflection fits a mirrored pose better, and would swap left and right: proper only.
     Eigen::Vector3d signs (1.0, 1.0, (svd.matrixV () * svd.matrixU ().transpose ()).determinant () < 0 ? -1.0 : 1.0);
-    shapes[s].orientation = svd.matrixV () * signs.asDiagonal () * svd.matrixU ().transpose ();
+    shape.orientation = svd.matrixV () * signs.asDiagonal () * svd.matrixU ().transpose ();
   }
+}
+
+}  // namespace
+
+void
+voteMirrorSymmetry (std::vector<TrainingShape>& shapes, bool oriented)
+{
+  for (const std::vector<std::size_t>& members : datasetMembers (shapes))
+    voteDatasetMirrorSymmetry (shapes, members, oriented);
+}
+
+void
+orientTrainingShapes (std::vector<TrainingShape>& shapes)
+{
+  for (const std::vector<std::size_t>& members : datasetMembers (shapes))
+    orientDataset (shapes, members);
 }
 
 }  // namespace symmatch

@@ -164,6 +164,8 @@ TEST_F (EvalAppTest, BadInputGetsOneLineAndFailure)
   const std::string folder = " -folder " + poses.string ();
   expectFailure ("-dataset faust_r -data " + (root_ / "nothing").string (), "does not exist");
   expectFailure ("-dataset faust_x -data " + root_.string (), "unknown dataset 'faust_x'");
+  expectFailure (folder + "," + writeRemeshed ().string (), "this program takes one dataset, not 2");
+  expectFailure (folder + "," + poses.string (), "names " + poses.string () + " twice");
   expectFailure (folder + " -method trivial,sift", "unknown method 'sift'");
   expectFailure (folder + " -method trivial,", "comma-separated");
   expectFailure (folder + " -task pose", "-task must be match or symmetry");

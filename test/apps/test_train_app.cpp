@@ -270,6 +270,26 @@ TEST_F (TrainAppTest, ReferenceOnlyRemakesTheReferenceOfATrainedModel)
                  "normalises its input otherwise");
 }
 
+TEST_F (TrainAppTest, TrainsOnSeveralDatasets)
+{
+  // Two datasets of different rows (remeshed, and one vertex order without symmetry): pairs
+  // are drawn within each, and each is validated on its own held-out shapes.
+  const std::string poses = test::writePoses (root_, sphere_, triangles_).string ();
+  const test::RunResult result = run ("-folder " + folder_ + "," + poses + kSmall +
+                                      " -objective nn -iterations 6 -validate_every 3 " + path ("two.model"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  for (const std::string& folder : {folder_, poses}) {
+    const std::string name = fs::path (folder).filename ().string () + ": ";
+    EXPECT_NE (result.output.find (name), std::string::npos) << name << "\n" << result.output;
+  }
+  std::string error;
+  EXPECT_TRUE (pcl::symmatch::loadModel (path ("two.model"), error)) << error;
+  expectFailure ("-folder " + folder_ + ",," + poses + kSmall + " " + path ("d.model"), "has an empty entry");
+  expectFailure ("-folder " + folder_ + "," + folder_ + kSmall + " " + path ("d.model"), "twice");
+  // The objective's symmetry ground truth is needed from every dataset.
+  expectFailure ("-folder " + folder_ + "," + poses + kSmall + " " + path ("d.model"), "needs symmetry");
+}
+
 TEST_F (TrainAppTest, BadInputGetsOneLineAndFailure)
 {
   const std::string folder = "-folder " + folder_ + kSmall + " ";

@@ -490,3 +490,27 @@ TEST_F (TrainerTest, ShapesAreOrientedLikeTheFirst)
   EXPECT_LT ((turned[2].orientation * turn - list[2].orientation).norm (), 1e-6);
   EXPECT_NEAR (turned[2].orientation.determinant (), 1.0, 1e-9);
 }
+
+TEST_F (TrainerTest, PairsAreDrawnWithinADataset)
+{
+  // A second dataset of another resolution: its rows are not the first's, so a pair across
+  // the two has no ground truth and makeTrainingPair refuses it.
+  const SyntheticFigure coarse (FigureProportions (), 300, 5);
+  std::vector<TrainingShape> list = shapes ();
+  for (std::uint64_t pose = 5; pose <= 7; ++pose) {
+    list.push_back (test::figureShape (coarse, pose, true));
+    list.back ().dataset = 1;
+  }
+  Trainer trainer (options_, test::smallNetwork (), InputNormalization ());
+  std::string error;
+  ASSERT_TRUE (trainer.setShapes (list, error)) << error;
+  LossValues values;
+  for (int s = 0; s < 12; ++s)
+    ASSERT_TRUE (trainer.step (values, error)) << "step " << s + 1 << ": " << error;
+
+  // A dataset of one shape has no pair.
+  list.resize (5);
+  Trainer lone (options_, test::smallNetwork (), InputNormalization ());
+  EXPECT_FALSE (lone.setShapes (list, error));
+  EXPECT_NE (std::string::npos, error.find ("within a dataset")) << error;
+}

@@ -311,3 +311,42 @@ TEST (TrainingShape, TheVoteOfAllPosesMendsTheMirrorNearestSymmetryOfEach)
   }
   EXPECT_GT (mended, 0) << "no pose's own mirror-nearest symmetry was wrong: the vote was not tested";
 }
+
+TEST (TrainingShape, EachDatasetIsOrientedAndVotedOnItsOwn)
+{
+  const SyntheticFigure fine (FigureProportions (), 600, 3), coarse (FigureProportions (), 400, 3);
+  const Eigen::Matrix3f turn = Eigen::AngleAxisf (0.7f, Eigen::Vector3f::UnitY ()).toRotationMatrix ();
+  std::vector<TrainingShape> first, second;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    first.push_back (figureTrainingShape (fine, FigurePose::randomPose (seed, 0.2f), Eigen::Matrix3f::Identity ()));
+    // The second dataset's shapes after its first are turned.
+    second.push_back (figureTrainingShape (coarse, FigurePose::randomPose (seed + 10, 0.2f),
+                                           seed == 1 ? Eigen::Matrix3f::Identity () : turn));
+    second.back ().dataset = 1;
+  }
+  // The datasets interleaved in one list.
+  std::vector<TrainingShape> both;
+  for (std::size_t s = 0; s < first.size (); ++s) {
+    both.push_back (second[s]);
+    both.push_back (first[s]);
+  }
+  const std::vector<std::vector<std::size_t>> members = datasetMembers (both);
+  ASSERT_EQ (members.size (), 2u);
+  EXPECT_EQ (members[0], (std::vector<std::size_t>{0, 2, 4, 6, 8}));
+  EXPECT_EQ (members[1], (std::vector<std::size_t>{1, 3, 5, 7, 9}));
+
+  for (auto* list : {&first, &second, &both}) {
+    orientTrainingShapes (*list);
+    voteMirrorSymmetry (*list, true);
+  }
+  for (std::size_t s = 0; s < first.size (); ++s) {
+    EXPECT_EQ (both[2 * s].orientation, second[s].orientation) << "shape " << s;
+    EXPECT_EQ (both[2 * s + 1].orientation, first[s].orientation) << "shape " << s;
+    EXPECT_EQ (both[2 * s].symmetric_vertex, second[s].symmetric_vertex) << "shape " << s;
+    EXPECT_EQ (both[2 * s + 1].symmetric_vertex, first[s].symmetric_vertex) << "shape " << s;
+  }
+  // The second dataset's turned shapes are turned back onto its own first shape.
+  EXPECT_EQ (second[0].orientation, Eigen::Matrix3d::Identity ());
+  for (std::size_t s = 1; s < second.size (); ++s)
+    EXPECT_LT (Eigen::AngleAxisd (second[s].orientation * turn.cast<double> ()).angle (), 0.3) << "shape " << s;
+}

@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pcl {
@@ -58,7 +59,7 @@ struct TrainerOptions
 /** \brief A training run: the model, its optimiser and the random streams that draw the
  * batches, stepped one iteration at a time.
  *
- * Each step draws pairs (x, y), x != y, uniformly from the training shapes, builds them with
+ * Each step draws pairs (x, y), x != y, of one dataset (setShapes), builds them with
  * makeTrainingPair and takes one Adam step on the batch loss. serializeState captures
  * everything the next steps depend on, so a run restored from it continues exactly as the
  * uninterrupted run would have, bit for bit, with the same options and threads. The best
@@ -76,10 +77,12 @@ public:
   Trainer&
   operator= (const Trainer&) = delete;
 
-  /** \brief The shapes pairs are drawn from: at least two, with symmetry when the objective
-   * needs it (nn_nnsym, sup) or the mirror augmentation takes it from the ground truth. They are
-   * oriented (orientTrainingShapes), and with MirrorTruth::NEAREST their symmetric vertices
-   * are replaced by mirrorNearestSymmetry's, so that no symmetry ground truth is used.
+  /** \brief The shapes pairs are drawn from: at least two of each dataset
+   * (TrainingShape::dataset), with symmetry when the objective needs it (nn_nnsym, sup) or the
+   * mirror augmentation takes it from the ground truth. They are oriented
+   * (orientTrainingShapes), and with MirrorTruth::NEAREST their symmetric vertices are
+   * replaced by voteMirrorSymmetry's, so that no symmetry ground truth is used. A pair's first
+   * shape is drawn uniformly from all, its second from the other shapes of the first's dataset.
    */
   bool
   setShapes (std::vector<TrainingShape> shapes, std::string& error);
@@ -201,7 +204,9 @@ private:
   Adam<float> adam_;
   std::unique_ptr<Random> random_;  // draws the pairs, their points and their augmentation
   std::vector<TrainingShape> shapes_;
-  std::size_t first_pair_ = 0, end_pair_ = 0;  // this process's share of the batch
+  std::vector<std::vector<std::size_t>> dataset_members_;             // datasetMembers (shapes_)
+  std::vector<std::pair<std::size_t, std::size_t>> member_position_;  // per shape: its dataset, its place there
+  std::size_t first_pair_ = 0, end_pair_ = 0;                         // this process's share of the batch
   std::uint64_t iteration_ = 0;
   double best_error_ = std::numeric_limits<double>::infinity ();
   std::uint64_t best_iteration_ = 0;

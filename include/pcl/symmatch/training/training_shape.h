@@ -50,6 +50,10 @@ struct TrainingShape
    * principal frame trains on the frame of this orientation (orientedInput).
    */
   Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity ();
+  /** \brief Which of a run's datasets the shape is of (0 for a run on one). Rows are shared
+   * within a dataset only: pairs, orientations and the mirror vote stay inside one.
+   */
+  int dataset = 0;
 };
 
 /** \brief Fills out from shape: row_of_vertex by a kd-tree over the row vertices (the identity
@@ -63,9 +67,11 @@ bool
 makeTrainingShape (const DatasetShape& shape, TrainingShape& out, std::string& error);
 
 /** \brief Sets every shape's orientation to the proper rotation that best turns its row
- * vertices, centred, onto those of shapes[0] (least squares, Kabsch), shapes[0]'s being the
- * identity: the shapes of a dataset then stand alike whatever frames their files are in.
- * Shapes with another row count than shapes[0] keep theirs.
+ * vertices, centred, onto those of its dataset's first shape (least squares, Kabsch), the
+ * first shape's being the identity: the shapes of a dataset then stand alike whatever frames
+ * their files are in, and each dataset's first shape is taken to stand in the library's
+ * convention (y up, x left/right), as describeDataset brings the benchmarks. Shapes with
+ * another row count than their dataset's first keep theirs.
  */
 void
 orientTrainingShapes (std::vector<TrainingShape>& shapes);
@@ -82,18 +88,25 @@ std::vector<int>
 mirrorNearestSymmetry (const TrainingShape& shape, const Eigen::Matrix3d& rotation);
 
 /** \brief Sets every shape's symmetric_vertex from the shapes' geometry and shared rows alone,
- * no symmetry ground truth: each shape's mirrorNearestSymmetry (its vertices turned by its
- * orientation when oriented, else as they are) votes, row by row, for the row symmetric to
- * each row; a row takes the medoid of its votes (by their distance on shapes[0]) where more
- * than half of its votes, and at least a tenth as many as there are shapes, lie within twice
- * shapes[0]'s mean nearest-vertex distance of it; a row without one takes the row that chose
- * it, if any, else none (-1). Every vertex then takes the vertex of its row's symmetric row.
- * A pose whose own mirror-nearest vertices are wrong (a body turned or leaning to one side)
- * thereby gets the symmetry the other poses agree on. Shapes with another row count than
- * shapes[0] keep their own mirrorNearestSymmetry.
+ * no symmetry ground truth, each dataset (TrainingShape::dataset) on its own: each shape's
+ * mirrorNearestSymmetry (its vertices turned by its orientation when oriented, else as they
+ * are) votes, row by row, for the row symmetric to each row; a row takes the medoid of its
+ * votes (by their distance on the dataset's first shape) where more than half of its votes,
+ * and at least a tenth as many as the dataset has shapes, lie within twice the first shape's
+ * mean nearest-vertex distance of it; a row without one takes the row that chose it, if
+ * any, else none (-1). Every vertex then takes the vertex of its row's symmetric row. A pose
+ * whose own mirror-nearest vertices are wrong (a body turned or leaning to one side) thereby
+ * gets the symmetry the other poses agree on. Shapes with another row count than their
+ * dataset's first keep their own mirrorNearestSymmetry.
  */
 void
 voteMirrorSymmetry (std::vector<TrainingShape>& shapes, bool oriented);
+
+/** \brief The positions in shapes of each dataset's shapes, in order, the datasets in the order
+ * their first shapes come.
+ */
+std::vector<std::vector<std::size_t>>
+datasetMembers (const std::vector<TrainingShape>& shapes);
 
 /** \brief The vertex of b corresponding to vertex v of a (two training shapes of one dataset;
  * v must be a vertex of a).
