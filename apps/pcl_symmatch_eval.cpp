@@ -199,10 +199,10 @@ main (int argc, char** argv)
       "-fpfh_radius", "-shot_radius", "-zoomout_basis", "-noise_seed", "-rotate",        "-resample", "-density",
       "-motion_seed", "-split",       "-pairs",         "-cache",      "-csv",           "-curve",    "-svg",
       "-threads",     "-partial",     "-max_distance",  "-average",    "-average_points"};
-  const int status =
-      program::parseArguments (argc, argv, program::withZoomOutOptions (options),
-                               {"-zoomout", "-zoomout_partial", "-aligned", "-vote", "-partial_targets", "-no_match"},
-                               0, "no file arguments", printUsage, files);
+  const int status = program::parseArguments (
+      argc, argv, program::withZoomOutOptions (options),
+      {"-zoomout", "-zoomout_both_ways", "-zoomout_partial", "-aligned", "-vote", "-partial_targets", "-no_match"}, 0,
+      "no file arguments", printUsage, files);
   if (status >= 0)
     return status;
 

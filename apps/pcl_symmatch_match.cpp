@@ -54,12 +54,12 @@ int
 main (int argc, char** argv)
 {
   std::vector<std::string> files;
-  const int status =
-      program::parseArguments (argc, argv,
-                               program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-max_distance",
-                                                             "-average", "-average_points", "-threads"}),
-                               {"-reciprocal", "-aligned", "-vote", "-zoomout", "-zoomout_partial", "-no_match"}, 2,
-                               "a source and a target shape", printUsage, files);
+  const int status = program::parseArguments (
+      argc, argv,
+      program::withZoomOutOptions (
+          {"-model", "-map", "-colored", "-truth", "-max_distance", "-average", "-average_points", "-threads"}),
+      {"-reciprocal", "-aligned", "-vote", "-zoomout", "-zoomout_both_ways", "-zoomout_partial", "-no_match"}, 2,
+      "a source and a target shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultModelPath (), map_path, colored_path, truth_path;

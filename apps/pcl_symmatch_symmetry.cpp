@@ -54,7 +54,7 @@ main (int argc, char** argv)
       argc, argv,
       program::withZoomOutOptions ({"-model", "-map", "-colored", "-truth", "-axis", "-max_distance", "-average",
                                     "-average_points", "-threads"}),
-      {"-aligned", "-vote", "-zoomout", "-no_match"}, 1, "one shape", printUsage, files);
+      {"-aligned", "-vote", "-zoomout", "-zoomout_both_ways", "-no_match"}, 1, "one shape", printUsage, files);
   if (status >= 0)
     return status;
   std::string model_path = getDefaultSymmetryModelPath (), map_path, colored_path, truth_path, axis_name = "x";

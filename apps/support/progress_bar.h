@@ -49,7 +49,11 @@ public:
     const bool limited = done != total_ && to_limit < to_finish;
     std::fprintf (stderr, "%s[%s%s] %zu/%zu %s, %.2f/s, ETA %s%s%s%s", terminal_ ? "\r" : "",
                   std::string (filled, '#').c_str (), std::string (width - filled, ' ').c_str (), done, total_,
-                  what_.c_str (), rate, duration (limited ? to_limit : std::isfinite (to_finish) ? to_finish : 0.0).c_str (),
+                  what_.c_str (), rate,
+                  duration (limited                     ? to_limit
+                            : std::isfinite (to_finish) ? to_finish
+                                                        : 0.0)
+                      .c_str (),
                   limited ? " (time limit)" : "", status.empty () ? "" : ", ", status.c_str ());
     std::fprintf (stderr, terminal_ && done != total_ ? "\033[K" : "\n");
     std::fflush (stderr);

@@ -40,8 +40,15 @@ readZoomOut (int argc, char** argv, int threads, bool& enabled, ZoomOutOptions& 
       return false;
   }
   options.partial = pcl::console::find_switch (argc, argv, "-zoomout_partial");
-  if (options.partial && !enabled) {
-    pcl::console::print_error ("-zoomout_partial needs -zoomout\n");
+  options.both_ways = pcl::console::find_switch (argc, argv, "-zoomout_both_ways");
+  for (const auto& [name, given] :
+       {std::make_pair ("-zoomout_partial", options.partial), std::make_pair ("-zoomout_both_ways", options.both_ways)})
+    if (given && !enabled) {
+      pcl::console::print_error ("%s needs -zoomout\n", name);
+      return false;
+    }
+  if (options.partial && options.both_ways) {
+    pcl::console::print_error ("-zoomout_both_ways fits square maps: not with -zoomout_partial\n");
     return false;
   }
   if (options.k_start < 1 || options.step < 1) {
@@ -85,7 +92,8 @@ refineWithZoomOut (const LaplacianBasis& source, const LaplacianBasis& target, c
     return false;
   }
   pcl::console::print_info ("ZoomOut %d -> %d, step %d%s: %.0f ms\n", options.k_start, options.k_end, options.step,
-                            options.partial ? ", rectangular maps" : "", timer.toc ());
+                            options.partial ? ", rectangular maps" : (options.both_ways ? ", both ways" : ""),
+                            timer.toc ());
   return true;
 }
 

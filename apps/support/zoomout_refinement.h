@@ -20,7 +20,9 @@ constexpr const char* zoomout_usage =
     "                     .off file with faces, else of the point cloud); every point is then matched\n"
     "  -zoomout_k0 N      first basis size (default 20)\n"
     "  -zoomout_k1 N      last basis size, less than each shape's point count (default 100)\n"
-    "  -zoomout_step N    basis size step (default 5)\n";
+    "  -zoomout_step N    basis size step (default 5)\n"
+    "  -zoomout_both_ways refine the map and its inverse together, each kept the other's inverse\n"
+    "                     (bijective ZoomOut; about 4 times the searches)\n";
 
 /** \brief The usage lines of -zoomout_partial, for the programs that match two shapes. */
 constexpr const char* zoomout_partial_usage =
@@ -34,10 +36,10 @@ constexpr const char* zoomout_partial_usage =
 std::vector<std::string>
 withZoomOutOptions (std::vector<std::string> options);
 
-/** \brief Reads -zoomout and its options into options (threads from -threads; -zoomout_partial,
- * a switch the program must accept, into ZoomOutOptions::partial); false with a one-line
- * error for a value that is not a whole number, a schedule that is not 1 <= k0 <= k1 with
- * step >= 1, or options without -zoomout.
+/** \brief Reads -zoomout and its options into options (threads from -threads; -zoomout_partial
+ * and -zoomout_both_ways, switches the program must accept, into ZoomOutOptions::partial and
+ * both_ways); false with a one-line error for a value that is not a whole number, a schedule
+ * that is not 1 <= k0 <= k1 with step >= 1, options without -zoomout, or both switches.
  */
 bool
 readZoomOut (int argc, char** argv, int threads, bool& enabled, ZoomOutOptions& options);

@@ -204,6 +204,15 @@ TEST_F (AppsTest, ZoomOutRefinesMatchAndSymmetry)
   ASSERT_EQ (refined_partial.size (), 800u);
   EXPECT_LT (mean (b, refined_partial, truth), 0.7 * plain_error);
 
+  // Both ways: the map refined with its inverse, and still refined.
+  result = run (MATCH_APP, synthetic_model_ + "-zoomout -zoomout_both_ways -map " + path ("zo_both.map") + " " +
+                               path ("a.ply") + " " + path ("b.ply"));
+  ASSERT_EQ (result.status, 0) << result.errors;
+  EXPECT_NE (result.output.find ("both ways"), std::string::npos) << result.output;
+  const std::vector<int> refined_both = readMap (path ("zo_both.map"));
+  ASSERT_EQ (refined_both.size (), 800u);
+  EXPECT_LT (mean (b, refined_both, truth), 0.7 * plain_error);
+
   const std::vector<int> mirror = readMap (path ("a.sym"));
   result = run (SYMMETRY_APP, synthetic_model_ + "-map " + path ("plain.sym") + " " + path ("a.ply"));
   ASSERT_EQ (result.status, 0) << result.errors;
@@ -262,6 +271,8 @@ TEST_F (AppsTest, BadInputGivesOneLineAndNonZeroExit)
   expectFailure (MATCH_APP, "-zoomout -zoomout_k1 800 " + a + " " + b, "fewer than the points");
   expectFailure (MATCH_APP, "-zoomout_k1 50 " + a + " " + b, "-zoomout_k1 needs -zoomout");
   expectFailure (MATCH_APP, "-zoomout_partial " + a + " " + b, "-zoomout_partial needs -zoomout");
+  expectFailure (SYMMETRY_APP, "-zoomout_both_ways " + a, "-zoomout_both_ways needs -zoomout");
+  expectFailure (MATCH_APP, "-zoomout -zoomout_partial -zoomout_both_ways " + a + " " + b, "not with -zoomout_partial");
   expectFailure (SYMMETRY_APP, "-zoomout -zoomout_partial " + a, "unknown option -zoomout_partial");
   expectFailure (SYMMETRY_APP, "-zoomout -zoomout_step 0 " + a, "-zoomout_step must be at least 1");
   expectFailure (SYMMETRY_APP, "-zoomout -zoomout_k0 -3 " + a, "-zoomout_k0");

@@ -29,6 +29,14 @@ struct ZoomOutOptions
    * (doc/evaluation.md). False (the default): square maps.
    */
   bool partial = false;
+  /** \brief Refine the map and its inverse together (square maps only): each step also fits
+   * the functional map of a target-to-source map, and re-matches each map against its own
+   * functional map and the other's, so that the two stay each other's inverse (the
+   * bijectivity of Ren et al., "Discrete Optimization for Shape Matching", 2021). The inverse
+   * starts as the first step's recovery of the map's inverse. About four times the nearest-row
+   * searches of one way. False (the default): the map alone.
+   */
+  bool both_ways = false;
 };
 
 /** \brief Refines a point-to-point map with ZoomOut (Melzi et al., "ZoomOut: Spectral
@@ -45,6 +53,8 @@ struct ZoomOutOptions
  *    (Euclidean, nearestRows) to B_X[i, :k].
  *
  * With options.partial, C is rectangular, k_X x k_Y functions (ZoomOutOptions::partial).
+ * With options.both_ways, a target-to-source map is refined beside it
+ * (ZoomOutOptions::both_ways).
  *
  * Step 2 uses C^T as the inverse of C, exact for the orthogonal maps of isometries; it is the
  * recovery of the paper. The -1 entries only leave rows out of the first fit: on return every
