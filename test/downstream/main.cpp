@@ -58,14 +58,15 @@ main ()
   const std::string model_dir = default_path.substr (0, default_path.rfind ('/') + 1);
   for (const char* name :
        {"default.model", "symmetry.model", "faust_r_sup.model", "faust_r_sup_mirror.model", "faust_r_unsup.model",
-        "faust_r_unsup_likelihood_mirror_nearest.model", "scape_a_nn_rot.model"}) {
+        "faust_r_unsup_likelihood_mirror_nearest.model", "scape_a_nn_rot.model",
+        "faust_r_scape_a_nn_likelihood_mirror_nearest_principal_partial_local.model"}) {
     std::string error;
     if (!pcl::symmatch::loadModel (model_dir + name, error)) {
       std::fprintf (stderr, "installed model does not load: %s\n", error.c_str ());
       return 1;
     }
   }
-  std::printf ("consumer: %d x %d embedding, all rows unit length; all seven installed models load\n", n,
+  std::printf ("consumer: %d x %d embedding, all rows unit length; all eight installed models load\n", n,
                model.getEmbeddingSize ());
   return 0;
 }
