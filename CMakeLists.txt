@@ -74,12 +74,12 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # the models trained with the paper's L_NN, the two trained without symmetry ground truth
 # (table 1's unsup, and the one whose mirror images take their truth from the shapes'
 # geometry), the one trained on turned bodies (SCAPE-A) and the one trained on FAUST-R and
-# SCAPE-A together.
+# SCAPE-A together (its second stage; the first is in models/ as the second's start).
 install(FILES models/faust_r_sup_likelihood_mirror_principal_partial_turn.model
   models/faust_r_sup_likelihood_mirror_principal.model
   models/faust_r_sup_likelihood.model models/faust_r_sup_likelihood_mirror.model models/faust_r_sup.model
   models/faust_r_sup_mirror.model models/faust_r_unsup.model models/faust_r_unsup_likelihood_mirror_nearest.model
-  models/scape_a_nn_rot.model models/faust_r_scape_a_nn_likelihood_mirror_nearest_principal_partial_local.model
+  models/scape_a_nn_rot.model models/faust_r_scape_a_nn_likelihood_mirror_nearest_principal_partial_local_turn.model
   DESTINATION ${SYMMATCH_MODEL_DIR})
 set(SYMMATCH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_symmatch)
 install(EXPORT pcl_symmatchTargets NAMESPACE pcl_symmatch:: DESTINATION ${SYMMATCH_CMAKE_DIR})

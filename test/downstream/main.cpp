@@ -59,7 +59,7 @@ main ()
   for (const char* name :
        {"default.model", "symmetry.model", "faust_r_sup.model", "faust_r_sup_mirror.model", "faust_r_unsup.model",
         "faust_r_unsup_likelihood_mirror_nearest.model", "scape_a_nn_rot.model",
-        "faust_r_scape_a_nn_likelihood_mirror_nearest_principal_partial_local.model"}) {
+        "faust_r_scape_a_nn_likelihood_mirror_nearest_principal_partial_local_turn.model"}) {
     std::string error;
     if (!pcl::symmatch::loadModel (model_dir + name, error)) {
       std::fprintf (stderr, "installed model does not load: %s\n", error.c_str ());
