@@ -195,23 +195,19 @@ TEST_F (AppsTest, ZoomOutRefinesMatchAndSymmetry)
   EXPECT_LT (refined_error, 0.7 * plain_error);
 
   // Two whole figures: -zoomout_partial fits rectangular maps, sized by the bases'
-  // eigenvalues, and still refines.
-  result = run (MATCH_APP, synthetic_model_ + "-zoomout -zoomout_partial -map " + path ("zo_partial.map") + " " +
-                               path ("a.ply") + " " + path ("b.ply"));
-  ASSERT_EQ (result.status, 0) << result.errors;
-  EXPECT_NE (result.output.find ("rectangular maps"), std::string::npos) << result.output;
-  const std::vector<int> refined_partial = readMap (path ("zo_partial.map"));
-  ASSERT_EQ (refined_partial.size (), 800u);
-  EXPECT_LT (mean (b, refined_partial, truth), 0.7 * plain_error);
-
-  // Both ways: the map refined with its inverse, and still refined.
-  result = run (MATCH_APP, synthetic_model_ + "-zoomout -zoomout_both_ways -map " + path ("zo_both.map") + " " +
-                               path ("a.ply") + " " + path ("b.ply"));
-  ASSERT_EQ (result.status, 0) << result.errors;
-  EXPECT_NE (result.output.find ("both ways"), std::string::npos) << result.output;
-  const std::vector<int> refined_both = readMap (path ("zo_both.map"));
-  ASSERT_EQ (refined_both.size (), 800u);
-  EXPECT_LT (mean (b, refined_both, truth), 0.7 * plain_error);
+  // eigenvalues, and -zoomout_both_ways refines the map with its inverse; both still refine.
+  for (const auto& [flag, said] :
+       {std::make_pair ("-zoomout_partial", "rectangular maps"), std::make_pair ("-zoomout_both_ways", "both ways")}) {
+    SCOPED_TRACE (flag);
+    const std::string map_path = path (std::string ("zo") + flag + ".map");
+    result = run (MATCH_APP, synthetic_model_ + "-zoomout " + flag + " -map " + map_path + " " + path ("a.ply") + " " +
+                                 path ("b.ply"));
+    ASSERT_EQ (result.status, 0) << result.errors;
+    EXPECT_NE (result.output.find (said), std::string::npos) << result.output;
+    const std::vector<int> refined_variant = readMap (map_path);
+    ASSERT_EQ (refined_variant.size (), 800u);
+    EXPECT_LT (mean (b, refined_variant, truth), 0.7 * plain_error);
+  }
 
   const std::vector<int> mirror = readMap (path ("a.sym"));
   result = run (SYMMETRY_APP, synthetic_model_ + "-map " + path ("plain.sym") + " " + path ("a.ply"));
